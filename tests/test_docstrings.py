@@ -51,5 +51,5 @@ def test_public_object_has_a_numpydoc_docstring(name):
     missing = [p for p in params if p not in documented]
     assert not missing, f"{name}: parameters not documented: {missing}"
     returns = signature.return_annotation
-    if returns not in (None, "None", inspect.Signature.empty):
+    if returns not in (None, "None", "NoReturn", inspect.Signature.empty):
         assert parsed["Returns"] or parsed["Yields"], f"{name}: no Returns section"

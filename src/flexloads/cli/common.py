@@ -1,0 +1,140 @@
+"""What every sub-command shares: the parser class, option checks and model loading."""
+
+from __future__ import annotations
+
+import argparse
+from typing import NoReturn
+
+import numpy as np
+
+from flexloads.atmosphere import isa
+from flexloads.dynamics.eom import FlightModel, build_flight_model
+from flexloads.model import ModelError, load_model
+from flexloads.model.schema import Aircraft
+from flexloads.model.variants import with_elastic_axis_offset
+from flexloads.structure import Structure, StructureError, build_structure
+
+DEFAULT_MODEL = "twinjet"
+EXIT_BAD_INPUT = 2
+
+
+class CommandParser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        """Print one line naming the problem and exit with status 2.
+
+        Parameters
+        ----------
+        message : str
+            argparse's description of the problem.
+
+        Raises
+        ------
+        SystemExit
+            Always, with status 2.
+        """
+        # One line, not argparse's usage block.
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
+def add_model_argument(parser: argparse.ArgumentParser, required: bool = False) -> None:
+    """The positional MODEL argument: a model file or a bundled model's name.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        A sub-command's parser.
+    required : bool, optional
+        Whether it must be given; otherwise it defaults to the bundled twin-jet.
+    """
+    if required:
+        parser.add_argument("model", help="model file or bundled name")
+    else:
+        parser.add_argument("model", nargs="?", default=DEFAULT_MODEL,
+                            help=f"model file or bundled name ({DEFAULT_MODEL})")  # fmt: skip
+
+
+def check_options(args: argparse.Namespace) -> None:
+    """Check the numbers of a command line: finite, in range, and options that go together.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments of any sub-command.
+
+    Raises
+    ------
+    ModelError
+        On the first bad option, naming it.
+    """
+    numbers = ("airspeed", "altitude", "flight_path", "load_factor", "amplitude", "time", "dt",
+               "density", "gradient", "duration", "ea_offset", "fg", "intensity")  # fmt: skip
+    for name in numbers:
+        value = getattr(args, name, None)
+        if value is not None and not np.isfinite(value):
+            raise ModelError("command line", f"--{name.replace('_', '-')}", "must be finite")
+    for name in ("airspeed", "density", "gradient", "duration", "time", "dt"):
+        value = getattr(args, name, None)
+        if value is not None and not value > 0:
+            raise ModelError("command line", f"--{name}", f"must be positive, got {value:g}")
+    altitude = getattr(args, "altitude", None)
+    if altitude is not None:
+        try:
+            isa(altitude)
+        except ValueError as exc:
+            raise ModelError("command line", "--altitude", str(exc)) from None
+    if hasattr(args, "clamped") and args.command in ("flutter", "divergence"):
+        if args.clamped and not args.component:
+            raise ModelError("command line", "--clamped", "needs --component NAME")
+        if args.component and not args.clamped:
+            raise ModelError("command line", "--component", "is only used with --clamped")
+    if args.command in ("gust", "turbulence") and args.fg is not None:
+        if args.command == "gust" and not args.cs25:
+            raise ModelError("command line", "--fg", "is only used with --cs25")
+        if not 0 < args.fg <= 1:
+            raise ModelError("command line", "--fg", f"F_g lies in (0, 1], got {args.fg:g}")
+
+
+def load_structure(model: str) -> tuple[Aircraft, Structure]:
+    """Load a model and build its structure; a structural error becomes a ModelError.
+
+    Parameters
+    ----------
+    model : str
+        Model file or bundled name.
+
+    Returns
+    -------
+    aircraft : Aircraft
+        The validated model.
+    structure : Structure
+        Its structural matrices.
+    """
+    aircraft = load_model(model)
+    try:
+        return aircraft, build_structure(aircraft)
+    except StructureError as exc:
+        raise ModelError(model, exc.field, exc.problem) from None
+
+
+def load_flight_model(args: argparse.Namespace) -> FlightModel:
+    """The flight model of ``args.model``, with ``--ea-offset`` applied if given.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments (``model``, optionally ``ea_offset``).
+
+    Returns
+    -------
+    FlightModel
+        Structure and strips ready for trim and linearization.
+    """
+    aircraft, structure = load_structure(args.model)
+    if getattr(args, "ea_offset", None) is not None:
+        aircraft = with_elastic_axis_offset(aircraft, args.ea_offset)
+        structure = build_structure(aircraft)
+    if not aircraft.components or all(c.strips is None for c in aircraft.components):
+        raise ModelError(args.model, "components", "no component has aerodynamic strips")
+    return build_flight_model(aircraft, structure)

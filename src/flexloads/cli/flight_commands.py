@@ -1,0 +1,237 @@
+"""Sub-commands on the flying aircraft: ``trim``, ``divergence`` and ``flutter``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+import numpy as np
+
+from flexloads.aero.flutter import aeroelastic_matrices, stability_sweep
+from flexloads.aero.static import divergence
+from flexloads.atmosphere import isa
+from flexloads.cli.common import add_model_argument, load_flight_model
+from flexloads.dynamics.stability import free_aircraft_sweep
+from flexloads.dynamics.trim import DEFAULT_FREE, TrimCondition, TrimError, trim
+from flexloads.model import ModelError
+
+
+def register(sub: Any) -> None:
+    """Add ``trim``, ``divergence`` and ``flutter`` to the sub-command parsers.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``flexloads`` command's sub-parsers.
+    """
+    trim_cmd = sub.add_parser("trim", help="steady level flight with static deformation")
+    add_model_argument(trim_cmd)
+    trim_cmd.add_argument("--airspeed", type=float, default=250.0, help="m/s TAS (250)")
+    trim_cmd.add_argument("--altitude", type=float, default=7620.0, help="m (7620)")
+    trim_cmd.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
+    trim_cmd.add_argument("--flight-path", type=float, default=0.0, help="climb angle, deg")
+    trim_cmd.add_argument("--load-factor", type=float, default=1.0, help="pull-up n (1)")
+    trim_cmd.add_argument(
+        "--free",
+        help="comma-separated variables solved for (default "
+        "pitch,elevator,aileron,rudder,throttle,elastic; also bank)",
+    )
+    trim_cmd.add_argument(
+        "--fix", action="append", default=[], metavar="NAME=VALUE",
+        help="hold a variable at a value (deg, throttle as a fraction); repeatable",
+    )  # fmt: skip
+    trim_cmd.add_argument("--json", action="store_true", help="print one JSON document")
+    trim_cmd.set_defaults(run=_run_trim)
+
+    div = sub.add_parser("divergence", help="static aeroelastic divergence")
+    add_model_argument(div)
+    div.add_argument("--component", help="component to clamp at its root (with --clamped)")
+    div.add_argument("--clamped", action="store_true", help="clamp --component at its root")
+    div.add_argument("--density", type=float, help="air density, kg/m³")
+    div.add_argument("--altitude", type=float, default=7620.0, help="m, for the ISA density")
+    div.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
+    div.add_argument("--json", action="store_true", help="print one JSON document")
+    div.set_defaults(run=_run_divergence)
+
+    flutter = sub.add_parser("flutter", help="V-g sweep: flutter and divergence speeds")
+    add_model_argument(flutter)
+    flutter.add_argument("--component", help="component to clamp at its root (with --clamped)")
+    flutter.add_argument("--clamped", action="store_true", help="clamp --component at its root")
+    flutter.add_argument("--speeds", default="5:400:80", help="MIN:MAX:COUNT m/s (5:400:80)")
+    flutter.add_argument("--density", type=float, help="air density, kg/m³")
+    flutter.add_argument("--altitude", type=float, default=7620.0, help="m, for the ISA density")
+    flutter.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
+    flutter.add_argument(
+        "--free",
+        action="store_true",
+        help="the free aircraft, trimmed at every airspeed of --speeds",
+    )
+    flutter.add_argument("--lqr", action="store_true", help="with --free: the paper's LQR on")
+    flutter.add_argument("--json", action="store_true", help="print one JSON document")
+    flutter.set_defaults(run=_run_flutter)
+
+
+def _run_trim(args: argparse.Namespace) -> int:
+    model = load_flight_model(args)
+    fixed = {}
+    for item in args.fix:
+        name, _, value = item.partition("=")
+        try:
+            fixed[name.strip()] = float(value)
+        except ValueError:
+            raise ModelError("command line", "--fix", f"{item!r} is not NAME=NUMBER") from None
+    free = DEFAULT_FREE if args.free is None else tuple(v.strip() for v in args.free.split(","))
+    free = tuple(v for v in free if v not in fixed)
+    try:
+        condition = TrimCondition(
+            airspeed=args.airspeed,
+            altitude=args.altitude,
+            flight_path_deg=args.flight_path,
+            load_factor=args.load_factor,
+            free=free,
+            fixed=fixed,
+        )
+        air = isa(args.altitude)
+    except ValueError as exc:
+        raise ModelError("command line", "trim condition", str(exc)) from None
+    try:
+        result = trim(model, condition)
+    except TrimError as exc:
+        print(f"flexloads: {args.model}: {exc}", file=sys.stderr)
+        return 1
+    components = {}
+    for beam in model.structure.beams:
+        deflection, twist = beam.deflection_and_twist(result.q)
+        components[beam.name] = {
+            "station_m": [float(r) for r in beam.station],
+            "deflection_m": [float(d) for d in deflection],
+            "twist_deg": [float(np.degrees(t)) for t in twist],
+        }
+    v = result.values
+    document = {
+        "converged": True,
+        "free": list(condition.free),
+        "fixed": condition.fixed,
+        "pitch_deg": v["pitch"],
+        "controls": {
+            "elevator_deg": v["elevator"],
+            "aileron_deg": v["aileron"],
+            "rudder_deg": v["rudder"],
+            "throttle": v["throttle"],
+        },
+        "flight_path_deg": v["flight_path"],
+        "bank_deg": v["bank"],
+        "load_factor": args.load_factor,
+        "residual": result.residual,
+        "airspeed_m_s": args.airspeed,
+        "altitude_m": args.altitude,
+        "mach": args.airspeed / air.speed_of_sound,
+        "dynamic_pressure_pa": air.dynamic_pressure(args.airspeed),
+        "ea_offset_m": args.ea_offset,
+        "components": components,
+    }
+    if args.json:
+        print(json.dumps(document, indent=2))
+        return 0
+    mach, q_kpa = document["mach"], document["dynamic_pressure_pa"] / 1e3
+    print(f"Trim of {model.aircraft.name}: {args.airspeed:g} m/s at {args.altitude:g} m "
+          f"(Mach {mach:.3f}, q = {q_kpa:.2f} kPa)")  # fmt: skip
+    print(f"  pitch      {v['pitch']:9.3f} deg")
+    print(f"  elevator   {v['elevator']:9.3f} deg")
+    print(f"  aileron    {v['aileron']:9.3f} deg")
+    print(f"  rudder     {v['rudder']:9.3f} deg")
+    print(f"  throttle   {100 * v['throttle']:9.2f} %")
+    print(f"  flight path{v['flight_path']:9.3f} deg, bank {v['bank']:.3f} deg, "
+          f"load factor {args.load_factor:g}")  # fmt: skip
+    print(f"  residual   {result.residual:9.2e} (of the weight)")
+    print(f"{'component':>16} {'tip deflection (m)':>19} {'tip twist (deg)':>16}")
+    for name, c in components.items():
+        print(f"{name:>16} {c['deflection_m'][-1]:>19.4f} {c['twist_deg'][-1]:>16.4f}")
+    return 0
+
+
+def _run_divergence(args: argparse.Namespace) -> int:
+    model = load_flight_model(args)
+    if args.component and args.component not in [c.name for c in model.aircraft.components]:
+        raise ModelError("command line", "--component", f"no component {args.component!r}")
+    density = args.density if args.density is not None else isa(args.altitude).density
+    result = divergence(model, density, args.component)
+    document = {
+        "dynamic_pressure_pa": None
+        if np.isinf(result.dynamic_pressure)
+        else result.dynamic_pressure,
+        "speed_m_s": None if np.isinf(result.speed) else result.speed,
+        "density_kg_m3": density,
+        "component": args.component,
+    }
+    if args.json:
+        print(json.dumps(document, indent=2))
+        return 0
+    where = f"{args.component} clamped at its root" if args.component else "restrained aircraft"
+    if document["dynamic_pressure_pa"] is None:
+        print(f"No divergence for the {where}.")
+    else:
+        print(f"Divergence of the {where}: q_D = {result.dynamic_pressure / 1e3:.3f} kPa, "
+              f"V_D = {result.speed:.1f} m/s at {density:.4f} kg/m³")  # fmt: skip
+    return 0
+
+
+def _run_flutter(args: argparse.Namespace) -> int:
+    model = load_flight_model(args)
+    if args.component and args.component not in [c.name for c in model.aircraft.components]:
+        raise ModelError("command line", "--component", f"no component {args.component!r}")
+    try:
+        low, high, count = args.speeds.split(":")
+        low, high, count = float(low), float(high), int(count)
+        if not (np.isfinite(low) and np.isfinite(high) and 0 < low < high and count >= 2):
+            raise ValueError
+        speeds = np.linspace(low, high, count)
+    except ValueError:
+        raise ModelError("command line", "--speeds", "give MIN:MAX:COUNT, 0 < MIN < MAX") from None
+    if args.free:
+        if args.component:
+            raise ModelError("command line", "--free", "is the whole aircraft: no --component")
+        try:
+            free = free_aircraft_sweep(model, speeds, args.altitude, closed_loop=args.lqr)
+        except (TrimError, ValueError) as exc:
+            raise ModelError("command line", "--speeds", f"cannot trim there: {exc}") from None
+        document = {
+            "free_aircraft": True,
+            "closed_loop": args.lqr,
+            "unstable_from_m_s": free.unstable_from,
+            "airspeed_m_s": free.airspeed.tolist(),
+            "largest_real_part": [float(np.sort(row.real)[-5]) for row in free.eigenvalues],
+        }
+        if args.json:
+            print(json.dumps(document))
+        else:
+            loop = "closed loop (LQR)" if args.lqr else "open loop"
+            found = free.unstable_from
+            text = "stable over the sweep" if found is None else f"unstable from {found:g} m/s"
+            print(f"Trimmed aircraft, {loop}, {speeds[0]:g}-{speeds[-1]:g} m/s: {text}")
+        return 0
+    density = args.density if args.density is not None else isa(args.altitude).density
+    sweep = stability_sweep(aeroelastic_matrices(model, args.component), speeds, density)
+    document = {
+        "component": args.component,
+        "density_kg_m3": density,
+        "flutter_speed_m_s": sweep.flutter_speed,
+        "flutter_frequency_hz": sweep.flutter_frequency_hz,
+        "divergence_speed_m_s": sweep.divergence_speed,
+        "airspeed_m_s": sweep.airspeed.tolist(),
+        "damping": [[float(g) if np.isfinite(g) else None for g in row] for row in sweep.damping],
+        "frequency_hz": sweep.frequency_hz.tolist(),
+    }
+    if args.json:
+        print(json.dumps(document))
+        return 0
+    where = f"{args.component} clamped at its root" if args.component else "restrained aircraft"
+    print(f"Stability of the {where} at {density:.4f} kg/m³, {speeds[0]:g}-{speeds[-1]:g} m/s")
+    for label, value in (("flutter", sweep.flutter_speed), ("divergence", sweep.divergence_speed)):
+        text = "none in the sweep" if value is None else f"{value:.2f} m/s"
+        if label == "flutter" and value is not None:
+            text += f" at {sweep.flutter_frequency_hz:.2f} Hz"
+        print(f"  {label:<11} {text}")
+    return 0

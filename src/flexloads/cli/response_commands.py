@@ -1,0 +1,230 @@
+"""Sub-commands on the response to the atmosphere: ``gust`` and ``turbulence``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from flexloads.atmosphere import SEA_LEVEL_DENSITY, isa
+from flexloads.cli.common import add_model_argument, load_flight_model
+from flexloads.dynamics.eom import FlightModel
+from flexloads.dynamics.linearize import LinearModel, linearize, lqr_gain, paper_weights
+from flexloads.dynamics.trim import TrimCondition, TrimError, TrimResult, trim
+from flexloads.gust import (
+    OneMinusCosineGust,
+    continuous_turbulence_intensity,
+    design_gust_velocity,
+    reference_gust_velocity,
+)
+from flexloads.model import ModelError
+from flexloads.response import (
+    METHODS,
+    control_limit_report,
+    fly_gust,
+    peak_responses,
+    turbulence_dataset,
+)
+from flexloads.results import write_netcdf
+
+
+def register(sub: Any) -> None:
+    """Add ``gust`` and ``turbulence`` to the sub-command parsers.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``flexloads`` command's sub-parsers.
+    """
+    gust = sub.add_parser("gust", help="first-order response to a 1-cosine gust")
+    add_model_argument(gust)
+    gust.add_argument("--amplitude", type=float, default=5.0, help="peak m/s TAS (5)")
+    size = gust.add_mutually_exclusive_group()
+    size.add_argument("--gradient", type=float, help="gust gradient H, m (half its length)")
+    size.add_argument("--duration", type=float, default=4.0, help="s to cross it (4.0)")
+    gust.add_argument("--cs25", action="store_true", help="CS-25.341(a) U_ds for --gradient")
+    gust.add_argument("--lateral", action="store_true", help="a lateral gust (on the fin)")
+    gust.add_argument("--fg", type=float, help="flight-profile factor F_g with --cs25 (1)")
+    _add_flight_condition(gust)
+    gust.add_argument(
+        "--method",
+        choices=METHODS,
+        default="direct",
+        help="linear coupled system (direct), the paper's zero/first-order procedure, "
+        "or the nonlinear equations",
+    )
+    gust.add_argument("--time", type=float, default=8.0, help="s simulated (8)")
+    gust.add_argument("--dt", type=float, default=0.005, help="time step, s (0.005)")
+    gust.add_argument("--json", action="store_true", help="print one JSON document")
+    gust.add_argument("--out", help="folder for gust_response.nc")
+    gust.set_defaults(run=_run_gust)
+
+    turbulence = sub.add_parser(
+        "turbulence", help="continuous turbulence (CS-25.341(b)): A-bar, N0, U_sigma*A-bar"
+    )
+    add_model_argument(turbulence)
+    turbulence.add_argument("--lateral", action="store_true", help="lateral turbulence")
+    turbulence.add_argument("--fg", type=float, help="flight-profile factor F_g (1)")
+    turbulence.add_argument(
+        "--intensity", type=float, help="U_sigma, m/s TAS (default: CS-25's at the altitude × F_g)"
+    )
+    _add_flight_condition(turbulence)
+    turbulence.add_argument("--json", action="store_true", help="print one JSON document")
+    turbulence.add_argument("--out", help="folder for turbulence_response.nc")
+    turbulence.set_defaults(run=_run_turbulence)
+
+
+def _add_flight_condition(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--airspeed", type=float, default=250.0, help="m/s TAS (250)")
+    parser.add_argument("--altitude", type=float, default=7620.0, help="m (7620)")
+    parser.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
+    parser.add_argument("--open-loop", action="store_true", help="no LQR feedback")
+
+
+def _linear_case(
+    args: argparse.Namespace, model: FlightModel
+) -> tuple[TrimResult, LinearModel, np.ndarray | None] | None:
+    # Trim, linearize and (unless --open-loop) close the paper's LQR; None if trim fails.
+    try:
+        condition = TrimCondition(airspeed=args.airspeed, altitude=args.altitude)
+    except ValueError as exc:
+        raise ModelError("command line", "--airspeed", str(exc)) from None
+    try:
+        result = trim(model, condition)
+    except TrimError as exc:
+        print(f"flexloads: {args.model}: {exc}", file=sys.stderr)
+        return None
+    linear = linearize(model, result)
+    gain = None if args.open_loop else lqr_gain(linear.A, linear.B, *paper_weights(linear))
+    return result, linear, gain
+
+
+def _case_attrs(args: argparse.Namespace, model: FlightModel, description: str) -> dict:
+    return {"model": model.aircraft.name, "case": description,
+            "airspeed_m_s": args.airspeed, "altitude_m": args.altitude,
+            "ea_offset_m": float("nan") if args.ea_offset is None else args.ea_offset}  # fmt: skip
+
+
+def _gust_of(args: argparse.Namespace, model: FlightModel) -> tuple[OneMinusCosineGust, str]:
+    # The gust's front just ahead of the foremost strip, so every strip starts in still air.
+    front = float(model.strips.position[:, 0].max()) + 1.0
+    direction = "lateral" if args.lateral else "vertical"
+    if args.cs25:
+        if args.gradient is None:
+            raise ModelError("command line", "--cs25", "needs --gradient H (9 to 107 m)")
+        try:
+            fg = 1.0 if args.fg is None else args.fg
+            eas = design_gust_velocity(reference_gust_velocity(args.altitude), fg, args.gradient)
+        except ValueError as exc:
+            raise ModelError("command line", "--gradient", str(exc)) from None
+        tas = eas / np.sqrt(isa(args.altitude).density / SEA_LEVEL_DENSITY)
+        gust = OneMinusCosineGust(tas, args.gradient, front=front, direction=direction)
+        return (
+            gust,
+            f"CS-25 design gust, U_ds {eas:.3f} m/s EAS ({tas:.3f} TAS), H {args.gradient:g} m",
+        )
+    if args.gradient is not None:
+        gust = OneMinusCosineGust(args.amplitude, args.gradient, front=front, direction=direction)
+    else:
+        gust = OneMinusCosineGust.lasting(args.amplitude, args.duration, args.airspeed,
+                                          front=front, direction=direction)  # fmt: skip
+    return gust, f"{direction} 1-cosine gust {args.amplitude:g} m/s, gradient {gust.gradient:g} m"
+
+
+def _run_gust(args: argparse.Namespace) -> int:
+    model = load_flight_model(args)
+    if not (args.time > 0 and 0 < args.dt < args.time):
+        raise ModelError("command line", "--time/--dt", "need 0 < dt < time")
+    if args.method == "paper" and args.lateral:
+        raise ModelError("command line", "--lateral", "use --method direct or nonlinear")
+    gust, description = _gust_of(args, model)
+    case = _linear_case(args, model)
+    if case is None:
+        return 1
+    result, linear, gain = case
+    times = np.arange(0.0, args.time + args.dt / 2, args.dt)
+    attrs = _case_attrs(args, model, description)
+    dataset = fly_gust(model, result, linear, gust, times, method=args.method, gain=gain,
+                       attrs=attrs)  # fmt: skip
+    summary = peak_responses(dataset)
+    limits = control_limit_report(model.aircraft, dataset)
+    written = None
+    if args.out:
+        written = str(write_netcdf(dataset, Path(args.out) / "gust_response.nc"))
+    if args.json:
+        document = {"gust": description, "method": args.method, **summary,
+                    "control_limits": limits, "out": written}  # fmt: skip
+        print(json.dumps(document, indent=2))
+        return 0
+    print(f"{description}; {args.method} method, {dataset.attrs['control']}")
+    print("peak first-order responses (absolute):")
+    for name, value in summary["peaks"].items():
+        unit = dataset[name].attrs["units"]
+        print(f"  {name:<11} {value:12.5f} {unit}")
+    print(f"{'component':>16} {'tip deflection (m)':>19} {'tip twist (deg)':>16}")
+    for name, tip in summary["tips"].items():
+        print(f"{name:>16} {tip['deflection_m']:>19.5f} {tip['twist_deg']:>16.5f}")
+    for name, entry in limits.items():
+        flag = "  EXCEEDED" if entry["exceeded"] else ""
+        deflection = f"peak {entry['peak_deg']:.3f} deg of ±{entry['limit_deg']:g}"
+        rate = f"rate {entry['peak_rate_deg_s']:.3f} deg/s of ±{entry['rate_limit_deg_s']:g}"
+        print(f"  {name:<9} {deflection}, {rate}{flag}")
+    if written:
+        print(f"time histories written to {written}")
+    return 0
+
+
+def _run_turbulence(args: argparse.Namespace) -> int:
+    model = load_flight_model(args)
+    if args.fg is not None and not 0 < args.fg <= 1:
+        raise ModelError("command line", "--fg", f"F_g lies in (0, 1], got {args.fg:g}")
+    if args.intensity is not None and args.fg is not None:
+        raise ModelError("command line", "--fg", "is not used with --intensity")
+    if args.intensity is not None and not args.intensity > 0:
+        raise ModelError("command line", "--intensity", f"must be positive, got {args.intensity:g}")
+    intensity = args.intensity
+    if intensity is None:
+        intensity = continuous_turbulence_intensity(
+            args.altitude, 1.0 if args.fg is None else args.fg
+        )
+    case = _linear_case(args, model)
+    if case is None:
+        return 1
+    result, linear, gain = case
+    direction = "lateral" if args.lateral else "vertical"
+    description = f"{direction} von Kármán turbulence, U_sigma {intensity:.3f} m/s TAS"
+    dataset = turbulence_dataset(model, result, linear, intensity, gain=gain,
+                                 direction=direction,
+                                 attrs=_case_attrs(args, model, description))  # fmt: skip
+    written = None
+    if args.out:
+        written = str(write_netcdf(dataset, Path(args.out) / "turbulence_response.nc"))
+    rows = [
+        {"output": str(name), "units": str(unit), "A_bar": float(a), "N0_hz": _finite(n0),
+         "design_increment": float(d)}
+        for name, unit, a, n0, d in zip(dataset.output.values, dataset.units.values,
+                                        dataset.A_bar.values, dataset.N0.values,
+                                        dataset.design_increment.values, strict=True)
+    ]  # fmt: skip
+    if args.json:
+        document = {"case": description, "control": dataset.attrs["control"],
+                    "intensity_m_s": intensity, "outputs": rows, "out": written}  # fmt: skip
+        print(json.dumps(document, indent=2))
+        return 0
+    print(f"{description}; {dataset.attrs['control']}")
+    print(f"{'output':>28} {'A-bar (per m/s)':>16} {'N0 (Hz)':>9} {'U_sigma*A-bar':>14}  unit")
+    for row in rows:
+        n0 = "-" if row["N0_hz"] is None else f"{row['N0_hz']:.3f}"
+        print(f"{row['output']:>28} {row['A_bar']:>16.5g} {n0:>9} "
+              f"{row['design_increment']:>14.5g}  {row['units']}")  # fmt: skip
+    if written:
+        print(f"spectra written to {written}")
+    return 0
+
+
+def _finite(value: float) -> float | None:
+    return float(value) if np.isfinite(value) else None

@@ -1,0 +1,247 @@
+"""Response cases: a trimmed, linearized aircraft through a discrete gust or turbulence.
+
+The step of the pipeline after linearization: one case in, one labelled Dataset out.
+
+- `fly_gust`: the time histories of the first-order response to a discrete gust, by one of
+  the three solution procedures (the direct linear system, the paper's two-step one, the
+  nonlinear equations), with or without the LQR.
+- `turbulence_dataset`: continuous turbulence in the frequency domain (CS-25.341(b)): the
+  PSD, Ā and N₀ of every named output (`flexloads.outputs`) and the design increments
+  U_σ·Ā.
+- `peak_responses` and `control_limit_report`: what a loads engineer reads first.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+import numpy as np
+import xarray as xr
+from numpy.typing import NDArray
+
+from flexloads.dynamics.eom import FlightModel
+from flexloads.dynamics.kinematics import rotation_to_body
+from flexloads.dynamics.linearize import LinearModel, strip_gust_inputs
+from flexloads.dynamics.trim import TrimResult
+from flexloads.gust import VON_KARMAN_SCALE, OneMinusCosineGust
+from flexloads.model.schema import Aircraft
+from flexloads.outputs import response_outputs
+from flexloads.results import gust_response_dataset
+from flexloads.simulate import simulate_linear, simulate_nonlinear, simulate_two_step
+from flexloads.spectral import strip_delays, turbulence_response
+
+Method = Literal["direct", "paper", "nonlinear"]
+METHODS: tuple[str, ...] = ("direct", "paper", "nonlinear")
+PEAK_NAMES = ("pitch", "roll", "pitch_rate", "roll_rate", "elevator", "aileron", "rudder",
+              "throttle")  # fmt: skip
+# Nonlinear integration tolerances of the gust cases (relative, absolute).
+NONLINEAR_RTOL, NONLINEAR_ATOL = 1e-6, 1e-8
+
+
+def fly_gust(
+    model: FlightModel,
+    trim: TrimResult,
+    linear: LinearModel,
+    gust: OneMinusCosineGust,
+    times: NDArray[np.float64],
+    method: Method = "direct",
+    gain: NDArray[np.float64] | None = None,
+    attrs: dict[str, Any] | None = None,
+) -> xr.Dataset:
+    """First-order response of the trimmed aircraft to a discrete gust.
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model.
+    trim : TrimResult
+        The trimmed state.
+    linear : LinearModel
+        Its linearization.
+    gust : OneMinusCosineGust
+        The gust field (vertical or lateral).
+    times : ndarray, shape (k,)
+        Equally spaced sample times from 0 (s).
+    method : {"direct", "paper", "nonlinear"}
+        ``direct``: the linear coupled system with the gust as input, exact ZOH;
+        ``paper``: Eqs. (15)-(20), zero-order rigid response then the first order;
+        ``nonlinear``: the full equations, Radau (rtol 1e-6, atol 1e-8).
+    gain : ndarray, shape (4, 12 + 2n), optional
+        LQR gain G, u = −G δx (in the paper's procedure on the first order only);
+        default open loop.
+    attrs : dict, optional
+        Case description stored with the result.
+
+    Returns
+    -------
+    xarray.Dataset
+        `flexloads.results.gust_response_dataset`'s variables.
+    """
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    times = np.asarray(times, dtype=float)
+    dt = float(times[1] - times[0])
+    G = np.zeros((4, linear.state_size)) if gain is None else np.asarray(gain, dtype=float)
+    closed = linear.A - linear.B @ G
+    lateral = gust.direction == "lateral"
+    if method == "direct":
+        w = strip_gust_inputs(model, trim, gust, times + dt / 2)
+        perturbation = simulate_linear(closed, linear.E_lateral if lateral else linear.E, w, dt)
+        seen = perturbation
+    elif method == "paper":
+        if lateral:
+            raise ValueError("the paper's procedure is for vertical gusts: use direct or nonlinear")
+        two = simulate_two_step(model, trim, linear, gust, times, gain=G)
+        perturbation = two.total
+        seen = two.first_order  # u⁽¹⁾ = −G x⁽¹⁾ (Eq. (16))
+    else:
+        solution = simulate_nonlinear(
+            model, linear.x0, linear.u0, trim.density, times, wind=gust, jacobian=closed,
+            gain=None if gain is None else G, drift=linear.drift, rtol=NONLINEAR_RTOL,
+            atol=NONLINEAR_ATOL,
+        )  # fmt: skip
+        perturbation = solution.states - linear.x0 - np.outer(times, linear.drift)
+        seen = perturbation
+    controls = -seen @ G.T
+    at_origin = strip_gust_inputs(model, trim, gust, times)[:, 0]
+    case = {"method": method, "control": "open loop" if gain is None else "LQR"}
+    case.update(attrs or {})
+    return gust_response_dataset(model, times, linear.x0, perturbation, controls, at_origin,
+                                 case)  # fmt: skip
+
+
+def peak_responses(dataset: xr.Dataset) -> dict[str, Any]:
+    """Largest absolute first-order responses of a gust case.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        A `fly_gust` result.
+
+    Returns
+    -------
+    dict
+        ``peaks``: pitch, roll (deg), their rates (deg/s), controls (deg, throttle -);
+        ``tips``: per component the peak tip deflection (m) and twist (deg).
+    """
+    peaks = {name: float(np.abs(dataset[name]).max()) for name in PEAK_NAMES}
+    tips = {
+        str(c): {
+            "deflection_m": float(np.abs(dataset.tip_deflection.sel(component=c)).max()),
+            "twist_deg": float(np.abs(dataset.tip_twist.sel(component=c)).max()),
+        }
+        for c in dataset.component.values
+    }
+    return {"peaks": peaks, "tips": tips}
+
+
+def control_limit_report(aircraft: Aircraft, dataset: xr.Dataset) -> dict[str, Any]:
+    """First-order control deflections and rates of a gust case against the limits.
+
+    The trim's own deflection is not added: these are the perturbations the controller
+    asks for.
+
+    Parameters
+    ----------
+    aircraft : Aircraft
+        The model (each control's ``limit_deg`` and ``rate_limit_deg_s``).
+    dataset : xarray.Dataset
+        A `fly_gust` result.
+
+    Returns
+    -------
+    dict
+        Per control: ``peak_deg``, ``limit_deg``, ``peak_rate_deg_s``,
+        ``rate_limit_deg_s`` and ``exceeded``.
+    """
+    times = dataset.time.values
+    out = {}
+    for control in aircraft.controls:
+        deflection = dataset[control.name].values
+        rate = np.abs(np.gradient(deflection, times)) if len(times) > 1 else np.zeros(1)
+        peak, peak_rate = float(np.abs(deflection).max()), float(rate.max())
+        out[control.name] = {
+            "peak_deg": peak,
+            "limit_deg": control.limit_deg,
+            "peak_rate_deg_s": peak_rate,
+            "rate_limit_deg_s": control.rate_limit_deg_s,
+            "exceeded": peak > control.limit_deg or peak_rate > control.rate_limit_deg_s,
+        }
+    return out
+
+
+def turbulence_dataset(
+    model: FlightModel,
+    trim: TrimResult,
+    linear: LinearModel,
+    intensity: float,
+    gain: NDArray[np.float64] | None = None,
+    direction: Literal["vertical", "lateral"] = "vertical",
+    omega: NDArray[np.float64] | None = None,
+    scale: float = VON_KARMAN_SCALE,
+    attrs: dict[str, Any] | None = None,
+) -> xr.Dataset:
+    """Continuous-turbulence response of every named output (CS-25.341(b)).
+
+    A von Kármán field frozen in space, reaching each strip at its own time; the
+    frequency response of `response_outputs` about the trim, open or closed loop.
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model.
+    trim : TrimResult
+        The trimmed state.
+    linear : LinearModel
+        Its linearization.
+    intensity : float
+        U_σ, the design turbulence intensity (m/s TAS), e.g.
+        `flexloads.gust.continuous_turbulence_intensity`.
+    gain : ndarray, shape (4, 12 + 2n), optional
+        LQR gain; default open loop (then the controls are not among the outputs).
+    direction : {"vertical", "lateral"}
+        Turbulence component.
+    omega : ndarray, optional
+        Frequencies (rad/s); default `flexloads.spectral.turbulence_response`'s grid.
+    scale : float, optional
+        Scale of turbulence L (m), 762 m in CS-25.
+    attrs : dict, optional
+        Case description stored with the result.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``psd`` (output, omega) per unit σ_w², ``A_bar`` (output per m/s), ``N0`` (Hz) and
+        ``design_increment`` = U_σ·Ā (output units), with an ``units`` coordinate on the
+        outputs.
+    """
+    if not (np.isfinite(intensity) and intensity > 0):
+        raise ValueError(f"turbulence intensity must be positive, got {intensity}")
+    if direction not in ("vertical", "lateral"):
+        raise ValueError(f"direction must be vertical or lateral, got {direction!r}")
+    outputs = response_outputs(model, linear, gain)
+    closed = linear.A if gain is None else linear.A - linear.B @ gain
+    # Penetration delays along the flight path (the field is frozen, the aircraft flies
+    # through it at the trimmed velocity).
+    C_body = rotation_to_body(trim.angles)
+    path = C_body.T @ trim.V[:3]
+    airspeed = float(np.linalg.norm(path))
+    inertial = (model.strips.position + model.strips.Phi @ trim.q) @ C_body
+    delays = strip_delays(inertial @ (path / airspeed), airspeed)
+    E = linear.E_lateral if direction == "lateral" else linear.E
+    result = turbulence_response(closed, E, outputs.C, delays, airspeed, omega=omega,
+                                 scale=scale)  # fmt: skip
+    case = {"direction": direction, "control": "open loop" if gain is None else "LQR",
+            "intensity_m_s": float(intensity), "scale_m": float(scale),
+            "airspeed_m_s": airspeed}  # fmt: skip
+    case.update(attrs or {})
+    coords = {"output": ("output", list(outputs.names)),
+              "units": ("output", list(outputs.units)),
+              "omega": ("omega", result.omega, {"units": "rad/s"})}  # fmt: skip
+    data = {
+        "psd": (("omega", "output"), result.psd, {"units": "output² per rad/s per (m/s)²"}),
+        "A_bar": (("output",), result.A_bar, {"units": "output per m/s"}),
+        "N0": (("output",), result.N0, {"units": "Hz"}),
+        "design_increment": (("output",), intensity * result.A_bar, {"units": "output"}),
+    }
+    return xr.Dataset(data, coords=coords, attrs=case)

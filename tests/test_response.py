@@ -1,0 +1,189 @@
+"""Response cases: named outputs, continuous turbulence against the time domain, peaks and
+control-limit reports, and the ``flexloads turbulence`` command."""
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from flexloads.cli import main
+from flexloads.dynamics.eom import build_flight_model, velocities
+from flexloads.dynamics.linearize import linearize, lqr_gain, paper_weights, strip_gust_inputs
+from flexloads.dynamics.trim import TrimCondition, trim
+from flexloads.gust import OneMinusCosineGust, continuous_turbulence_intensity, von_karman_psd
+from flexloads.model import load_model
+from flexloads.outputs import response_outputs
+from flexloads.response import control_limit_report, fly_gust, peak_responses, turbulence_dataset
+from flexloads.simulate import simulate_linear
+
+AIRSPEED = 250.0
+
+
+@pytest.fixture(scope="module")
+def twinjet_case():
+    model = build_flight_model(load_model("twinjet"))
+    result = trim(model, TrimCondition(AIRSPEED, 7620.0))
+    linear = linearize(model, result)
+    gain = lqr_gain(linear.A, linear.B, *paper_weights(linear))
+    return model, result, linear, gain
+
+
+class _FrozenSine:
+    """Upward gust cos(Ω X) frozen in inertial space."""
+
+    direction = "vertical"
+
+    def __init__(self, spatial_frequency):
+        self.spatial_frequency = spatial_frequency
+
+    def __call__(self, positions, t):
+        air = np.zeros(positions.shape)
+        air[:, 2] = -np.cos(self.spatial_frequency * positions[:, 0])
+        return air
+
+
+def test_output_rows_are_the_linearized_rates_and_tip_motions(twinjet_case):
+    model, _, linear, gain = twinjet_case
+    outputs = response_outputs(model, linear, gain)
+    n = model.n_elastic
+    _, _, q0, p0 = model.unpack(linear.x0)
+    rng = np.random.default_rng(1)
+    dx = np.zeros(linear.state_size)
+    dx[6 : 6 + n] = 1e-6 * rng.standard_normal(n)
+    dx[6 + n :] = 1e-6 * rng.standard_normal(6 + n) * (np.abs(p0) + 1.0)
+    # Rates: V = M(q)⁻¹ p at the perturbed states (central difference), against C δx.
+    plus = velocities(model, q0 + dx[6 : 6 + n], p0 + dx[6 + n :])
+    minus = velocities(model, q0 - dx[6 : 6 + n], p0 - dx[6 + n :])
+    dV = (plus - minus) / 2
+    for i, name in enumerate(("roll_rate", "pitch_rate", "yaw_rate")):
+        expected = np.degrees(dV[3 + i])
+        assert outputs.row(name) @ dx == pytest.approx(expected, rel=1e-6)
+    # Tip motions are linear in q: exact.
+    for beam in model.structure.beams:
+        tip = np.array([beam.component.length])
+        deflection, twist = beam.deflection_and_twist(dx[6 : 6 + n], tip)
+        assert outputs.row(f"tip_deflection/{beam.name}") @ dx == pytest.approx(deflection[0])
+        assert outputs.row(f"tip_twist/{beam.name}") @ dx == pytest.approx(np.degrees(twist[0]))
+    np.testing.assert_allclose(outputs.row("elevator"), -np.degrees(gain[0]))
+    np.testing.assert_allclose(outputs.row("throttle"), -gain[3])
+    assert "elevator" not in response_outputs(model, linear).names  # open loop: no controls
+
+
+@pytest.mark.parametrize("frequency_hz", [0.3, 6.0])
+def test_turbulence_frequency_response_matches_a_sinusoidal_gust_flown_in_time(
+    twinjet_case, frequency_hz
+):
+    # Independent of the frequency-domain code: the time-domain simulator flies a frozen
+    # sinusoidal field through every strip; its steady amplitude must be |H(ω)|.
+    model, result, linear, gain = twinjet_case
+    omega = 2 * np.pi * frequency_hz
+    data = turbulence_dataset(model, result, linear, 1.0, gain=gain, omega=np.array([omega]))
+    gust_psd = von_karman_psd(omega / AIRSPEED) / AIRSPEED
+    H = np.sqrt(data.psd.values[0] / gust_psd)
+    dt = 0.002
+    times = np.arange(0.0, 30.0, dt)
+    field = _FrozenSine(omega / AIRSPEED)
+    inputs = strip_gust_inputs(model, result, field, times + dt / 2)
+    states = simulate_linear(linear.A - linear.B @ gain, linear.E, inputs, dt)
+    y = states @ response_outputs(model, linear, gain).C.T
+    last = slice(len(times) - round(10 / frequency_hz / dt), None)  # ten periods
+    basis = np.column_stack([np.cos(omega * times[last]), np.sin(omega * times[last])])
+    coefficients, *_ = np.linalg.lstsq(basis, y[last], rcond=None)
+    amplitude = np.hypot(*coefficients)
+    checked = ["pitch", "pitch_rate", "elevator", "tip_deflection/right_wing",
+               "tip_twist/right_wing", "tip_twist/right_tail"]  # fmt: skip
+    index = [list(data.output.values).index(name) for name in checked]
+    # 5e-3: the ZOH step (6 Hz is 83 steps a period) and what is left of the transients.
+    np.testing.assert_allclose(amplitude[index], H[index], rtol=5e-3)
+
+
+def test_symmetric_aircraft_in_vertical_turbulence_has_no_lateral_response(twinjet_case):
+    model, result, linear, gain = twinjet_case
+    omega = np.logspace(-2, 3, 400)
+    vertical = turbulence_dataset(model, result, linear, 2.0, gain=gain, omega=omega)
+    lateral = turbulence_dataset(model, result, linear, 2.0, gain=gain, omega=omega,
+                                 direction="lateral")  # fmt: skip
+    pitch_v = float(vertical.A_bar.sel(output="pitch"))
+    assert pitch_v > 0
+    assert float(vertical.A_bar.sel(output="roll")) < 1e-9 * pitch_v
+    assert float(lateral.A_bar.sel(output="yaw")) > 0
+    assert float(lateral.A_bar.sel(output="pitch")) < 1e-9 * float(lateral.A_bar.sel(output="yaw"))
+    np.testing.assert_allclose(vertical.design_increment, 2.0 * vertical.A_bar)
+    assert set(vertical.units.values) <= {"deg", "deg/s", "m/s", "m", "1"}
+
+
+def test_turbulence_rejects_bad_intensity_and_direction(twinjet_case):
+    model, result, linear, _ = twinjet_case
+    with pytest.raises(ValueError, match="positive"):
+        turbulence_dataset(model, result, linear, -1.0)
+    with pytest.raises(ValueError, match="direction"):
+        turbulence_dataset(model, result, linear, 1.0, direction="up")
+
+
+def test_fly_gust_rejects_an_unknown_method_and_a_lateral_paper_case(twinjet_case):
+    model, result, linear, _ = twinjet_case
+    times = np.arange(0.0, 0.1, 0.01)
+    with pytest.raises(ValueError, match="method"):
+        fly_gust(model, result, linear, OneMinusCosineGust(1.0, 50.0), times, method="fast")
+    lateral = OneMinusCosineGust(1.0, 50.0, direction="lateral")
+    with pytest.raises(ValueError, match="vertical"):
+        fly_gust(model, result, linear, lateral, times, method="paper")
+
+
+def test_peaks_and_control_rates_of_a_known_history(twinjet_case):
+    model = twinjet_case[0]
+    times = np.linspace(0.0, 2.0, 2001)
+    amplitude, omega = 3.0, 2 * np.pi * 2.0
+    elevator = amplitude * np.sin(omega * times)
+    zeros = np.zeros_like(times)
+    names = [b.name for b in model.structure.beams]
+    quiet = ("pitch", "roll", "pitch_rate", "roll_rate", "aileron", "rudder", "throttle")
+    variables = {name: ("time", zeros) for name in quiet}
+    variables["elevator"] = ("time", elevator)
+    variables["tip_deflection"] = (("component", "time"), np.ones((len(names), len(times))))
+    variables["tip_twist"] = (("component", "time"), -np.ones((len(names), len(times))))
+    data = xr.Dataset(variables, coords={"time": times, "component": names})
+    summary = peak_responses(data)
+    assert summary["peaks"]["elevator"] == pytest.approx(amplitude, rel=1e-6)
+    assert summary["tips"]["right_wing"] == {"deflection_m": 1.0, "twist_deg": 1.0}
+    report = control_limit_report(model.aircraft, data)
+    assert report["elevator"]["peak_rate_deg_s"] == pytest.approx(amplitude * omega, rel=1e-4)
+    # 37.7 deg/s is inside the 60 deg/s limit, 3 deg inside 25 deg.
+    assert not report["elevator"]["exceeded"]
+    faster = data.assign(elevator=("time", amplitude * np.sin(3 * omega * times)))
+    assert control_limit_report(model.aircraft, faster)["elevator"]["exceeded"]
+
+
+def test_turbulence_command_reports_a_bar_and_design_increments(tmp_path, capsys):
+    argv = ["turbulence", "twinjet", "--json", "--out", str(tmp_path)]
+    assert main(argv) == 0, capsys.readouterr().err
+    document = json.loads(capsys.readouterr().out)
+    # CS-25.341(b): U_σref is 24.08 m/s TAS above 7315 m.
+    assert document["intensity_m_s"] == pytest.approx(continuous_turbulence_intensity(7620.0))
+    assert document["intensity_m_s"] == pytest.approx(24.08)
+    rows = {row["output"]: row for row in document["outputs"]}
+    pitch = rows["pitch"]
+    assert pitch["design_increment"] == pytest.approx(24.08 * pitch["A_bar"])
+    assert 0 < pitch["N0_hz"] < 5
+    assert rows["roll"]["A_bar"] < 1e-9 * pitch["A_bar"]
+    data = xr.open_dataset(document["out"])
+    assert data.psd.dims == ("omega", "output")
+    assert float(data.A_bar.sel(output="pitch")) == pytest.approx(pitch["A_bar"])
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--fg", "1.5"], "--fg"),
+        (["--intensity", "-3"], "--intensity"),
+        (["--intensity", "nan"], "--intensity"),
+        (["--intensity", "10", "--fg", "0.8"], "--fg"),
+        (["--altitude", "30000"], "--altitude"),
+    ],
+)
+def test_turbulence_command_rejects_bad_options_in_one_line(argv, message, capsys):
+    assert main(["turbulence", "twinjet", *argv]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1
