@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from flexloads.model.loading import parse_model
 from flexloads.model.schema import Aircraft
 
@@ -9,7 +11,10 @@ STUDIED_KINDS = ("wing", "horizontal_tail")
 
 
 def with_elastic_axis_offset(
-    aircraft: Aircraft, offset: float, kinds: tuple[str, ...] = STUDIED_KINDS
+    aircraft: Aircraft,
+    offset: float,
+    kinds: tuple[str, ...] = STUDIED_KINDS,
+    carry: tuple[str, ...] = (),
 ) -> Aircraft:
     """The model with the e.a of every wing and horizontal tail at `offset` from its r.a.
 
@@ -25,14 +30,33 @@ def with_elastic_axis_offset(
         Chordwise e.a offset, positive aft of the r.a (m), the same for every section.
     kinds : tuple of str, optional
         Component kinds to change.
+    carry : tuple of str, optional
+        What moves with the e.a, by the same chordwise shift: ``"cg"`` the sections' c.g.,
+        ``"ac"`` the strips' aerodynamic centres. Default nothing (the paper's study). With
+        ``"ac"`` only the c.g.-to-e.a arm changes, with ``"cg"`` only the a.c.-to-e.a arm:
+        the two effects of the offset, separated.
 
     Returns
     -------
     Aircraft
         A new, validated model.
     """
+    unknown = set(carry) - {"cg", "ac"}
+    if unknown:
+        raise ValueError(f"carry takes 'cg' and 'ac', not {sorted(unknown)}")
     data = aircraft.model_dump(mode="python", exclude_none=True)
     for component in data["components"]:
-        if component["kind"] in kinds:
-            component["sections"]["ea_offset"] = float(offset)
+        if component["kind"] not in kinds:
+            continue
+        sections = component["sections"]
+        shift = offset - np.asarray(sections.get("ea_offset", 0.0), dtype=float)
+        sections["ea_offset"] = float(offset)
+        if "cg" in carry:
+            sections["cg_offset"] = (np.asarray(sections["cg_offset"]) + shift).tolist()
+        if "ac" in carry and component.get("strips") is not None:
+            # Strips have their own stations: the shift is the section's, interpolated.
+            strips = component["strips"]
+            at = np.interp(strips["station"], sections["station"],
+                           np.broadcast_to(shift, np.shape(sections["station"])))  # fmt: skip
+            strips["ac_offset"] = (np.asarray(strips["ac_offset"]) + at).tolist()
     return parse_model(data, aircraft.name)
