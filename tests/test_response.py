@@ -187,3 +187,17 @@ def test_turbulence_command_rejects_bad_options_in_one_line(argv, message, capsy
     assert main(["turbulence", "twinjet", *argv]) == 2
     err = capsys.readouterr().err
     assert message in err and len(err.strip().splitlines()) == 1
+
+
+def test_gust_dataset_tip_motions_are_the_beams_deflection_and_twist(twinjet_case):
+    model, result, linear, gain = twinjet_case
+    gust = OneMinusCosineGust(5.0, 60.0, front=float(model.strips.position[:, 0].max()) + 1.0)
+    data = fly_gust(model, result, linear, gust, np.arange(0.0, 1.0, 0.005), gain=gain)
+    k = int(np.argmax(np.abs(data.tip_deflection.sel(component="right_wing").values)))
+    q = data.elastic.values[k]
+    for beam in model.structure.beams:
+        deflection, twist = beam.deflection_and_twist(q, np.array([beam.component.length]))
+        at = {"component": beam.name, "time": data.time.values[k]}
+        assert float(data.tip_deflection.sel(at)) == pytest.approx(deflection[0], abs=1e-15)
+        assert float(data.tip_twist.sel(at)) == pytest.approx(np.degrees(twist[0]), abs=1e-13)
+    assert float(np.abs(data.tip_deflection.sel(component="right_wing")).max()) > 1e-3

@@ -58,10 +58,11 @@ def gust_response_dataset(
     names = [b.name for b in model.structure.beams]
     tip_deflection, tip_twist = [], []
     for beam in model.structure.beams:
+        # Linear in q: one map per beam (Beam.deflection_and_twist's), applied to every sample.
         tip = np.array([beam.component.length])
-        d, t = zip(*(beam.deflection_and_twist(qk, tip) for qk in q), strict=True)
-        tip_deflection.append(np.concatenate(d))
-        tip_twist.append(np.degrees(np.concatenate(t)))
+        translation, rotation = beam.point_motion(tip, beam.origin + tip[:, None] * beam.axes.span)
+        tip_deflection.append(q @ (translation[0].T @ beam.axes.normal))
+        tip_twist.append(np.degrees(q @ (rotation[0].T @ beam.axes.twist)))
     deg = np.degrees
     data = {
         "roll": (("time",), deg(perturbation[:, 3]), {"units": "deg"}),
