@@ -47,7 +47,7 @@ def test_public_object_has_a_numpydoc_docstring(name):
     assert parsed["Summary"], f"{name}: no summary line"
     signature = inspect.signature(obj)
     params = [p for p in signature.parameters if p not in ("self", "cls")]
-    documented = {n.strip() for p in parsed["Parameters"] for n in p.name.split(",")}
+    documented = {n.strip().lstrip("*") for p in parsed["Parameters"] for n in p.name.split(",")}
     missing = [p for p in params if p not in documented]
     assert not missing, f"{name}: parameters not documented: {missing}"
     returns = signature.return_annotation

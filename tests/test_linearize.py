@@ -26,25 +26,42 @@ def twinjet():
     return model, result, linearize(model, result)
 
 
+def _central_difference(f, x0, j, h):
+    # Fourth-order central difference: truncation O(h⁴), so the comparison is limited by
+    # round-off (~1e-9 of the column here), not by the difference formula.
+    e = np.zeros_like(x0)
+    e[j] = h
+    return (8 * (f(x0 + e) - f(x0 - e)) - (f(x0 + 2 * e) - f(x0 - 2 * e))) / (12 * h)
+
+
+def _assert_columns_match(exact, f, x0, columns, relative):
+    for j in columns:
+        h = 1e-3 * max(1.0, abs(x0[j]))
+        fd = _central_difference(f, x0, j, h)
+        scale = max(np.abs(exact[:, j]).max(), 1e-9)
+        assert np.abs(fd - exact[:, j]).max() < relative * scale, j
+
+
 def test_complex_step_matrices_match_central_finite_differences(twinjet):
+    # The criterion: agreement to 1e-6 relative, column by column.
     model, result, linear = twinjet
     x0, u0 = linear.x0, linear.u0
+    _assert_columns_match(linear.A, lambda x: rhs(model, 0.0, x, u0, result.density), x0,
+                          range(linear.state_size), 1e-6)  # fmt: skip
+    _assert_columns_match(linear.B, lambda u: rhs(model, 0.0, x0, u, result.density), u0,
+                          range(4), 1e-6)  # fmt: skip
+    strips = np.linspace(0, linear.E.shape[1] - 1, 12).astype(int)  # wing, tail, fin strips
+    for E, lateral in ((linear.E, False), (linear.E_lateral, True)):
 
-    def f(x, u):
-        return rhs(model, 0.0, x, u, result.density)
+        def f(w, lateral=lateral):
+            def wind(positions, t):  # w_k at strip k: upward (inertial −z) or to starboard
+                air = np.zeros(positions.shape)
+                air[:, 1 if lateral else 2] = w if lateral else -w
+                return air
 
-    for j in range(linear.state_size):
-        h = 1e-6 * max(1.0, abs(x0[j]))
-        e = np.zeros_like(x0)
-        e[j] = h
-        fd = (f(x0 + e, u0) - f(x0 - e, u0)) / (2 * h)
-        scale = max(np.abs(linear.A[:, j]).max(), 1e-9)
-        assert np.abs(fd - linear.A[:, j]).max() < 1e-5 * scale, j
-    for j in range(4):
-        e = np.zeros(4)
-        e[j] = 1e-6
-        fd = (f(x0, u0 + e) - f(x0, u0 - e)) / 2e-6
-        assert np.abs(fd - linear.B[:, j]).max() < 1e-5 * np.abs(linear.B[:, j]).max()
+            return rhs(model, 0.0, x0, u0, result.density, wind=wind)
+
+        _assert_columns_match(E, f, np.zeros(E.shape[1]), strips, 1e-6)
 
 
 def test_open_loop_is_stable_but_for_position_and_heading(twinjet):

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +9,7 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from flexloads.dynamics.eom import FlightModel, velocities
+from flexloads.files import atomic_destination
 
 
 def gust_response_dataset(
@@ -107,13 +106,92 @@ def write_netcdf(dataset: xr.Dataset, path: str | Path) -> Path:
         The file written.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(handle)
-    try:
+    with atomic_destination(path) as temporary:
         dataset.to_netcdf(temporary, engine="scipy")
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
     return path
+
+
+def write_npz(path: str | Path, **arrays: NDArray) -> Path:
+    """Write arrays to a NumPy ``.npz`` file so that an interruption leaves no half file.
+
+    Parameters
+    ----------
+    path : str or Path
+        Destination file (``.npz``).
+    **arrays : ndarray
+        The arrays, by name.
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
+    path = Path(path)
+    with atomic_destination(path) as temporary:
+        with open(temporary, "wb") as stream:  # a file object: savez adds no ".npz"
+            np.savez(stream, **arrays)
+    return path
+
+
+def state_names(coordinate_names: tuple[str, ...] | list[str]) -> list[str]:
+    """Names of the state [R_f, θ_f, q, p] for generalized coordinates with these names.
+
+    Parameters
+    ----------
+    coordinate_names : sequence of str
+        The 6 + n generalized velocities' names (``V_x``, ..., then the elastic ones).
+
+    Returns
+    -------
+    list of str
+        ``R_x, R_y, R_z, roll, pitch, yaw``, then ``q:<elastic>``, then ``p:<coordinate>``.
+    """
+    names = list(coordinate_names)
+    return (["R_x", "R_y", "R_z", "roll", "pitch", "yaw"]
+            + [f"q:{c}" for c in names[6:]] + [f"p:{c}" for c in names])  # fmt: skip
+
+
+def linear_model_dataset(
+    A: NDArray[np.float64],
+    B: NDArray[np.float64],
+    E: NDArray[np.float64],
+    E_lateral: NDArray[np.float64],
+    states: list[str],
+    gain: NDArray[np.float64] | None = None,
+    attrs: dict | None = None,
+) -> xr.Dataset:
+    """A first-order model δẋ = A δx + B δu + E w + E_lat w_lat as a labelled Dataset.
+
+    Parameters
+    ----------
+    A : ndarray, shape (s, s)
+        State matrix.
+    B : ndarray, shape (s, 4)
+        Control matrix (elevator, aileron, rudder in rad; throttle).
+    E, E_lateral : ndarray, shape (s, k)
+        Gust matrices per strip (per m/s upward; to starboard).
+    states : list of str
+        State names, `state_names` for the full model.
+    gain : ndarray, shape (4, s), optional
+        Feedback gain G (u = −G δx).
+    attrs : dict, optional
+        Case description.
+
+    Returns
+    -------
+    xarray.Dataset
+        Variables A (state, state_in), B (state, control), E and E_lateral (state, strip),
+        and G (control, state_in) if given.
+    """
+    controls = ["elevator", "aileron", "rudder", "throttle"]
+    data = {
+        "A": (("state", "state_in"), A, {"units": "SI, per second"}),
+        "B": (("state", "control"), B, {"units": "per rad (surfaces), per unit throttle"}),
+        "E": (("state", "strip"), E, {"units": "per m/s of upward gust"}),
+        "E_lateral": (("state", "strip"), E_lateral, {"units": "per m/s of lateral gust"}),
+    }
+    if gain is not None:
+        data["G"] = (("control", "state_in"), gain, {"meaning": "u = -G x"})
+    coords = {"state": states, "state_in": states, "control": controls,
+              "strip": np.arange(E.shape[1])}  # fmt: skip
+    return xr.Dataset(data, coords=coords, attrs=dict(attrs or {}))

@@ -1,10 +1,11 @@
-"""Sub-commands on the flying aircraft: ``trim``, ``divergence`` and ``flutter``."""
+"""Sub-commands on the flying aircraft: ``trim``, ``linearize``, ``divergence``, ``flutter``."""
 
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -13,13 +14,22 @@ from flexloads.aero.flutter import aeroelastic_matrices, stability_sweep
 from flexloads.aero.static import divergence
 from flexloads.atmosphere import isa
 from flexloads.cli.common import add_model_argument, load_flight_model
+from flexloads.dynamics.linearize import (
+    PAPER_Q_RIGID,
+    PAPER_R,
+    linearize,
+    lqr_gain,
+    reduce_linear_model,
+)
 from flexloads.dynamics.stability import free_aircraft_sweep
 from flexloads.dynamics.trim import DEFAULT_FREE, TrimCondition, TrimError, trim
 from flexloads.model import ModelError
+from flexloads.modes import reduce_model, solve_modes
+from flexloads.results import linear_model_dataset, state_names, write_netcdf, write_npz
 
 
 def register(sub: Any) -> None:
-    """Add ``trim``, ``divergence`` and ``flutter`` to the sub-command parsers.
+    """Add ``trim``, ``linearize``, ``divergence`` and ``flutter`` to the sub-command parsers.
 
     Parameters
     ----------
@@ -71,6 +81,16 @@ def register(sub: Any) -> None:
     flutter.add_argument("--lqr", action="store_true", help="with --free: the paper's LQR on")
     flutter.add_argument("--json", action="store_true", help="print one JSON document")
     flutter.set_defaults(run=_run_flutter)
+
+    lin = sub.add_parser("linearize", help="first-order model about trim: A, B, E, the LQR")
+    add_model_argument(lin)
+    lin.add_argument("--airspeed", type=float, default=250.0, help="m/s TAS (250)")
+    lin.add_argument("--altitude", type=float, default=7620.0, help="m (7620)")
+    lin.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
+    lin.add_argument("--asf", type=int, help="reduce to 6 + N DOF on the N lowest ASF (18)")
+    lin.add_argument("--out", help="write the matrices to FILE.npz or FILE.nc")
+    lin.add_argument("--json", action="store_true", help="print one JSON document")
+    lin.set_defaults(run=_run_linearize)
 
 
 def _run_trim(args: argparse.Namespace) -> int:
@@ -235,3 +255,88 @@ def _run_flutter(args: argparse.Namespace) -> int:
             text += f" at {sweep.flutter_frequency_hz:.2f} Hz"
         print(f"  {label:<11} {text}")
     return 0
+
+
+def _run_linearize(args: argparse.Namespace) -> int:
+    model = load_flight_model(args)
+    out = Path(args.out) if args.out else None
+    if out is not None and out.suffix not in (".npz", ".nc"):
+        raise ModelError("command line", "--out", f"{out.name}: give a .npz or .nc file")
+    if args.asf is not None and not 1 <= args.asf <= model.n_elastic:
+        raise ModelError(
+            "command line", "--asf", f"between 1 and {model.n_elastic}, got {args.asf}"
+        )
+    try:
+        condition = TrimCondition(airspeed=args.airspeed, altitude=args.altitude)
+    except ValueError as exc:
+        raise ModelError("command line", "--airspeed", str(exc)) from None
+    try:
+        result = trim(model, condition)
+    except TrimError as exc:
+        print(f"flexloads: {args.model}: {exc}", file=sys.stderr)
+        return 1
+    linear = linearize(model, result)
+    A, B, E, E_lateral = linear.A, linear.B, linear.E, linear.E_lateral
+    names = list(model.structure.coordinate_names)
+    if args.asf is not None:
+        modes = solve_modes(model.structure, count=args.asf)
+        basis = reduce_model(model.structure, modes, args.asf).basis
+        reduced = reduce_linear_model(model, result, linear, basis)
+        A, B, E, E_lateral = reduced.A, reduced.B, reduced.E, reduced.E_lateral
+        names = names[:6] + [f"ASF {6 + k + 1}" for k in range(args.asf)]
+    states = state_names(names)
+    Q = np.zeros((len(states), len(states)))
+    Q[np.arange(6), np.arange(6)] = PAPER_Q_RIGID
+    gain = lqr_gain(A, B, Q, np.diag(PAPER_R))
+    document = {
+        "model": model.aircraft.name,
+        "airspeed_m_s": args.airspeed,
+        "altitude_m": args.altitude,
+        "states": len(states),
+        "degrees_of_freedom": len(names),
+        "open_loop": _roots_summary(A),
+        "closed_loop": _roots_summary(A - B @ gain),
+        "out": None,
+    }
+    if out is not None:
+        attrs = {"model": model.aircraft.name, "airspeed_m_s": args.airspeed,
+                 "altitude_m": args.altitude, "gain": "LQR, paper's weights, Eq. (18)"}  # fmt: skip
+        if out.suffix == ".nc":
+            write_netcdf(linear_model_dataset(A, B, E, E_lateral, states, gain, attrs), out)
+        else:
+            write_npz(out, A=A, B=B, E=E, E_lateral=E_lateral, G=gain, states=np.array(states))
+        document["out"] = str(out)
+    if args.json:
+        print(json.dumps(document, indent=2))
+        return 0
+    print(f"First-order model of {model.aircraft.name} at {args.airspeed:g} m/s, "
+          f"{args.altitude:g} m: {len(names)} DOF, {len(states)} states")  # fmt: skip
+    for loop in ("open_loop", "closed_loop"):
+        summary = document[loop]
+        largest = summary["largest_real_part"]
+        print(f"  {loop.replace('_', ' '):<11} largest real part {largest:+.4g} 1/s, "
+              f"{summary['zero_roots']} zero roots; least damped oscillations:")  # fmt: skip
+        for root in summary["least_damped"]:
+            print(f"    {root['frequency_hz']:9.3f} Hz  damping ratio {root['damping_ratio']:+.4f}")
+    if out is not None:
+        print(f"matrices written to {out}")
+    return 0
+
+
+def _roots_summary(A: np.ndarray, count: int = 5) -> dict:
+    roots = np.linalg.eigvals(A)
+    zero = np.abs(roots) < 1e-6 * max(1.0, np.abs(roots).max())
+    oscillatory = roots[(roots.imag > 1e-6) & ~zero]
+    zeta = -oscillatory.real / np.abs(oscillatory)
+    order = np.argsort(zeta)[:count]
+    return {
+        "largest_real_part": float(roots[~zero].real.max()),
+        "zero_roots": int(zero.sum()),
+        "least_damped": [
+            {
+                "frequency_hz": float(abs(oscillatory[i]) / (2 * np.pi)),
+                "damping_ratio": float(zeta[i]),
+            }
+            for i in order
+        ],
+    }

@@ -8,9 +8,10 @@ import json
 from typing import Any
 
 from flexloads.cli.common import add_model_argument, load_structure
+from flexloads.files import write_text_atomically
 from flexloads.mass_properties import mass_properties
 from flexloads.model import ModelError
-from flexloads.model.writing import model_to_toml, write_text_atomically
+from flexloads.model.writing import model_to_toml
 from flexloads.modes import solve_modes
 from flexloads.tuning import load_targets, tune
 

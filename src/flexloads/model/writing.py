@@ -9,9 +9,6 @@ Numbers are written with ``repr`` so that reading the file back gives the same f
 from __future__ import annotations
 
 import json
-import os
-import tempfile
-from pathlib import Path
 from typing import Any
 
 from flexloads.model.schema import Aircraft
@@ -83,26 +80,3 @@ def model_to_toml(aircraft: Aircraft, comment: str = "") -> str:
     lines = [f"# {line}".rstrip() for line in comment.splitlines()]
     _table(lines, "", data, None)
     return "\n".join(lines).lstrip("\n") + "\n"
-
-
-def write_text_atomically(path: str | Path, text: str) -> None:
-    """Write a text file so that a crash leaves either the old file or the new one.
-
-    Parameters
-    ----------
-    path : str or Path
-        Destination.
-    text : str
-        Contents (UTF-8).
-    """
-    path = Path(path)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as out:
-            out.write(text)
-            out.flush()
-            os.fsync(out.fileno())
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise

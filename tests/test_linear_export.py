@@ -1,0 +1,70 @@
+"""``flexloads linearize``: the first-order model written to netCDF and .npz, full and reduced,
+and the atomic writers' guarantees."""
+
+import json
+import stat
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from flexloads.cli import main
+from flexloads.dynamics.eom import build_flight_model
+from flexloads.dynamics.linearize import linearize, lqr_gain, paper_weights
+from flexloads.dynamics.trim import TrimCondition, trim
+from flexloads.files import atomic_destination
+from flexloads.model import load_model
+
+
+def test_linearize_command_writes_the_library_matrices_to_netcdf(tmp_path, capsys):
+    path = tmp_path / "twinjet.nc"
+    assert main(["linearize", "twinjet", "--out", str(path), "--json"]) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert document["states"] == 76 and document["degrees_of_freedom"] == 38
+    assert document["open_loop"]["zero_roots"] == 4  # position and heading
+    assert document["closed_loop"]["largest_real_part"] < 0
+    model = build_flight_model(load_model("twinjet"))
+    result = trim(model, TrimCondition(250.0, 7620.0))
+    linear = linearize(model, result)
+    data = xr.open_dataset(path)
+    np.testing.assert_allclose(data.A.values, linear.A, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(data.E.values, linear.E, rtol=1e-12, atol=1e-12)
+    G = lqr_gain(linear.A, linear.B, *paper_weights(linear))
+    np.testing.assert_allclose(data.G.values, G, rtol=1e-8, atol=1e-10 * np.abs(G).max())
+    assert list(data.state.values[:6]) == ["R_x", "R_y", "R_z", "roll", "pitch", "yaw"]
+    assert data.state.values[-1].startswith("p:")
+
+
+def test_linearize_command_reduces_to_the_papers_24_dof(tmp_path, capsys):
+    path = tmp_path / "reduced.npz"
+    assert main(["linearize", "twinjet", "--asf", "18", "--out", str(path), "--json"]) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert document["degrees_of_freedom"] == 24 and document["states"] == 48
+    with np.load(path) as data:
+        assert data["A"].shape == (48, 48) and data["E"].shape[0] == 48
+        assert np.all(np.linalg.eigvals(data["A"] - data["B"] @ data["G"]).real < 0)
+        assert list(data["states"][6:8]) == ["q:ASF 7", "q:ASF 8"]
+    assert stat.S_IMODE(path.stat().st_mode) & 0o044  # readable by others, not mkstemp's 0600
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [(["--out", "matrices.mat"], "--out"), (["--asf", "0"], "--asf"), (["--asf", "99"], "--asf")],
+)
+def test_linearize_command_rejects_bad_options_in_one_line(argv, needle, tmp_path, capsys):
+    argv = [a if a != "matrices.mat" else str(tmp_path / a) for a in argv]
+    assert main(["linearize", "twinjet", *argv]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and len(err.strip().splitlines()) == 1
+
+
+def test_an_interrupted_write_leaves_the_old_file_and_no_temporary(tmp_path):
+    path = tmp_path / "result.nc"
+    path.write_text("finished case")
+    with pytest.raises(KeyboardInterrupt), atomic_destination(path) as temporary:
+        with open(temporary, "w") as stream:
+            stream.write("half")
+        raise KeyboardInterrupt
+    assert path.read_text() == "finished case"
+    assert list(tmp_path.iterdir()) == [path]
