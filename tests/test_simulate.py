@@ -38,26 +38,36 @@ def flexible_two_surface():
     return model, result, linearize(model, result)
 
 
-def test_linear_gust_response_converges_to_the_nonlinear_one(flexible_two_surface):
-    model, result, linear = flexible_two_surface
-    dt = 0.002
-    times = np.arange(0.0, 0.5 + dt / 2, dt)
-    errors = []
-    for amplitude in (0.4, 0.2, 0.1):
+def gust_errors_against_nonlinear(model, result, linear, amplitudes, dt=0.002, time=0.5):
+    """Relative error of the direct (b) and the paper's (a) responses against the nonlinear
+    one (c), for each gust amplitude."""
+    from flexloads.simulate import simulate_two_step
+
+    times = np.arange(0.0, time + dt / 2, dt)
+    errors = {"direct": [], "paper": []}
+    for amplitude in amplitudes:
         gust = OneMinusCosineGust(amplitude, 20.0, front=10.0)
         # the input held over each step is sampled at its middle: second order in dt
         w = strip_gust_inputs(model, result, gust, times + dt / 2)
-        linear_states = simulate_linear(linear.A, linear.E, w, dt)
+        direct = simulate_linear(linear.A, linear.E, w, dt)
+        paper = simulate_two_step(model, result, linear, gust, times, gust_inputs=w).total
         nonlinear = simulate_nonlinear(
             model, linear.x0, linear.u0, result.density, times, wind=gust,
             jacobian=linear.A, rtol=1e-9, atol=1e-9,
         )  # fmt: skip
-        perturbation = nonlinear.states - linear.x0 - np.outer(times, linear.drift)
-        errors.append(np.linalg.norm(perturbation - linear_states) / np.linalg.norm(perturbation))
-    errors = np.array(errors)
-    # The neglected terms are quadratic: the relative error halves with the amplitude.
-    np.testing.assert_allclose(errors[:-1] / errors[1:], 2.0, rtol=0.1)
-    assert errors[-1] < 1e-3
+        reference = nonlinear.states - linear.x0 - np.outer(times, linear.drift)
+        size = np.linalg.norm(reference)
+        errors["direct"].append(np.linalg.norm(reference - direct) / size)
+        errors["paper"].append(np.linalg.norm(reference - paper) / size)
+    return {name: np.array(values) for name, values in errors.items()}
+
+
+def test_linear_gust_responses_converge_to_the_nonlinear_one(flexible_two_surface):
+    errors = gust_errors_against_nonlinear(*flexible_two_surface, amplitudes=(0.4, 0.2, 0.1))
+    for name, values in errors.items():
+        # The neglected terms are quadratic: the relative error halves with the amplitude.
+        np.testing.assert_allclose(values[:-1] / values[1:], 2.0, rtol=0.1, err_msg=name)
+        assert values[-1] < 1e-3, name
 
 
 def test_symmetric_gust_on_a_symmetric_aircraft_has_no_lateral_response():
