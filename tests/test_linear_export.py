@@ -68,3 +68,29 @@ def test_an_interrupted_write_leaves_the_old_file_and_no_temporary(tmp_path):
         raise KeyboardInterrupt
     assert path.read_text() == "finished case"
     assert list(tmp_path.iterdir()) == [path]
+
+
+def test_lqr_weights_are_settable_and_change_the_gain(tmp_path, capsys):
+    paper, heavier = tmp_path / "paper.npz", tmp_path / "heavier.npz"
+    assert main(["linearize", "twinjet", "--asf", "6", "--out", str(paper)]) == 0
+    argv = ["linearize", "twinjet", "--asf", "6", "--lqr-q", "2500", "--out", str(heavier)]
+    assert main(argv) == 0
+    capsys.readouterr()
+    with np.load(paper) as a, np.load(heavier) as b:
+        # More weight on the displacements: a larger gain on them.
+        assert np.abs(b["G"][:, :6]).max() > 1.5 * np.abs(a["G"][:, :6]).max()
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["--lqr-q", "-1"], "--lqr-q"),
+        (["--lqr-r", "1e5,1e5,1e5"], "--lqr-r"),
+        (["--lqr-r", "1e5,x,1e5,1e6"], "--lqr-r"),
+        (["--lqr-r", "1e5,0,1e5,1e6"], "--lqr-r"),
+    ],
+)
+def test_bad_lqr_weights_get_one_line(argv, needle, capsys):
+    assert main(["gust", "twinjet", "--time", "0.1", *argv]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and len(err.strip().splitlines()) == 1

@@ -9,6 +9,7 @@ import numpy as np
 
 from flexloads.atmosphere import isa
 from flexloads.dynamics.eom import FlightModel, build_flight_model
+from flexloads.dynamics.linearize import PAPER_Q_RIGID, PAPER_R, lqr_weights
 from flexloads.model import ModelError, load_model
 from flexloads.model.schema import Aircraft
 from flexloads.model.variants import with_elastic_axis_offset
@@ -89,6 +90,8 @@ def check_options(args: argparse.Namespace) -> None:
             raise ModelError("command line", "--clamped", "needs --component NAME")
         if args.component and not args.clamped:
             raise ModelError("command line", "--component", "is only used with --clamped")
+    if hasattr(args, "lqr_r"):
+        lqr_weights_of(args, 6)  # checked before any trim is spent on a bad weight
     if args.command in ("gust", "turbulence") and args.fg is not None:
         if args.command == "gust" and not args.cs25:
             raise ModelError("command line", "--fg", "is only used with --cs25")
@@ -138,3 +141,43 @@ def load_flight_model(args: argparse.Namespace) -> FlightModel:
     if not aircraft.components or all(c.strips is None for c in aircraft.components):
         raise ModelError(args.model, "components", "no component has aerodynamic strips")
     return build_flight_model(aircraft, structure)
+
+
+def add_lqr_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--lqr-q`` and ``--lqr-r``: the weights of Eq. (18), the paper's by default.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        A sub-command's parser.
+    """
+    parser.add_argument("--lqr-q", type=float, default=PAPER_Q_RIGID,
+                        help=f"Q on the rigid-body displacements ({PAPER_Q_RIGID:g})")  # fmt: skip
+    parser.add_argument("--lqr-r", default=",".join(f"{r:g}" for r in PAPER_R),
+                        help="R on elevator,aileron,rudder,thrust (1e5,1e5,1e5,1e6)")  # fmt: skip
+
+
+def lqr_weights_of(args: argparse.Namespace, state_size: int) -> tuple[np.ndarray, np.ndarray]:
+    """Q and R from ``--lqr-q`` and ``--lqr-r``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments.
+    state_size : int
+        Number of states of the model the gain is for.
+
+    Returns
+    -------
+    Q, R : ndarray
+        `flexloads.dynamics.linearize.lqr_weights`.
+    """
+    try:
+        controls = tuple(float(r) for r in args.lqr_r.split(","))
+    except ValueError:
+        raise ModelError("command line", "--lqr-r", f"{args.lqr_r!r}: give four numbers") from None
+    try:
+        return lqr_weights(state_size, args.lqr_q, controls)  # type: ignore[arg-type]
+    except ValueError as exc:
+        option = "--lqr-q" if "rigid" in str(exc) else "--lqr-r"
+        raise ModelError("command line", option, str(exc)) from None

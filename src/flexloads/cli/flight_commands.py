@@ -13,14 +13,13 @@ import numpy as np
 from flexloads.aero.flutter import aeroelastic_matrices, stability_sweep
 from flexloads.aero.static import divergence
 from flexloads.atmosphere import isa
-from flexloads.cli.common import add_model_argument, load_flight_model
-from flexloads.dynamics.linearize import (
-    PAPER_Q_RIGID,
-    PAPER_R,
-    linearize,
-    lqr_gain,
-    reduce_linear_model,
+from flexloads.cli.common import (
+    add_lqr_arguments,
+    add_model_argument,
+    load_flight_model,
+    lqr_weights_of,
 )
+from flexloads.dynamics.linearize import linearize, lqr_gain, reduce_linear_model
 from flexloads.dynamics.stability import free_aircraft_sweep
 from flexloads.dynamics.trim import DEFAULT_FREE, TrimCondition, TrimError, trim
 from flexloads.model import ModelError
@@ -88,6 +87,7 @@ def register(sub: Any) -> None:
     lin.add_argument("--altitude", type=float, default=7620.0, help="m (7620)")
     lin.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
     lin.add_argument("--asf", type=int, help="reduce to 6 + N DOF on the N lowest ASF (18)")
+    add_lqr_arguments(lin)
     lin.add_argument("--out", help="write the matrices to FILE.npz or FILE.nc")
     lin.add_argument("--json", action="store_true", help="print one JSON document")
     lin.set_defaults(run=_run_linearize)
@@ -285,9 +285,7 @@ def _run_linearize(args: argparse.Namespace) -> int:
         A, B, E, E_lateral = reduced.A, reduced.B, reduced.E, reduced.E_lateral
         names = names[:6] + [f"ASF {6 + k + 1}" for k in range(args.asf)]
     states = state_names(names)
-    Q = np.zeros((len(states), len(states)))
-    Q[np.arange(6), np.arange(6)] = PAPER_Q_RIGID
-    gain = lqr_gain(A, B, Q, np.diag(PAPER_R))
+    gain = lqr_gain(A, B, *lqr_weights_of(args, len(states)))
     document = {
         "model": model.aircraft.name,
         "airspeed_m_s": args.airspeed,
@@ -299,8 +297,9 @@ def _run_linearize(args: argparse.Namespace) -> int:
         "out": None,
     }
     if out is not None:
+        gain_text = f"LQR, Eq. (18), Q {args.lqr_q:g}, R {args.lqr_r}"
         attrs = {"model": model.aircraft.name, "airspeed_m_s": args.airspeed,
-                 "altitude_m": args.altitude, "gain": "LQR, paper's weights, Eq. (18)"}  # fmt: skip
+                 "altitude_m": args.altitude, "gain": gain_text}  # fmt: skip
         if out.suffix == ".nc":
             write_netcdf(linear_model_dataset(A, B, E, E_lateral, states, gain, attrs), out)
         else:

@@ -11,9 +11,14 @@ from typing import Any
 import numpy as np
 
 from flexloads.atmosphere import SEA_LEVEL_DENSITY, isa
-from flexloads.cli.common import add_model_argument, load_flight_model
+from flexloads.cli.common import (
+    add_lqr_arguments,
+    add_model_argument,
+    load_flight_model,
+    lqr_weights_of,
+)
 from flexloads.dynamics.eom import FlightModel
-from flexloads.dynamics.linearize import LinearModel, linearize, lqr_gain, paper_weights
+from flexloads.dynamics.linearize import LinearModel, linearize, lqr_gain
 from flexloads.dynamics.trim import TrimCondition, TrimError, TrimResult, trim
 from flexloads.gust import (
     OneMinusCosineGust,
@@ -83,6 +88,7 @@ def _add_flight_condition(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--altitude", type=float, default=7620.0, help="m (7620)")
     parser.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
     parser.add_argument("--open-loop", action="store_true", help="no LQR feedback")
+    add_lqr_arguments(parser)
 
 
 def _linear_case(
@@ -99,7 +105,11 @@ def _linear_case(
         print(f"flexloads: {args.model}: {exc}", file=sys.stderr)
         return None
     linear = linearize(model, result)
-    gain = None if args.open_loop else lqr_gain(linear.A, linear.B, *paper_weights(linear))
+    gain = (
+        None
+        if args.open_loop
+        else lqr_gain(linear.A, linear.B, *lqr_weights_of(args, linear.state_size))
+    )
     return result, linear, gain
 
 

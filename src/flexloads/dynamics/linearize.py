@@ -192,6 +192,38 @@ def lqr_gain(
     return np.linalg.solve(R, B.T @ P)
 
 
+def lqr_weights(
+    state_size: int,
+    rigid: float = PAPER_Q_RIGID,
+    controls: tuple[float, float, float, float] = PAPER_R,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Weights of Eq. (18): Q on the rigid-body displacements [R_f, θ_f], R on the controls.
+
+    Parameters
+    ----------
+    state_size : int
+        Number of states (12 + 2n full order, 12 + 2N reduced).
+    rigid : float, optional
+        Q's diagonal on the six rigid-body displacements (the paper: 250), > 0.
+    controls : tuple of 4 float, optional
+        R's diagonal on [elevator, aileron, rudder, thrust] (the paper: 1e5, 1e5, 1e5, 1e6),
+        each > 0.
+
+    Returns
+    -------
+    Q, R : ndarray
+        Q (state_size × state_size), zero but for the first six diagonal entries; R (4 × 4).
+    """
+    controls = tuple(float(c) for c in controls)
+    if not (np.isfinite(rigid) and rigid > 0):
+        raise ValueError(f"the rigid-body weight must be positive, got {rigid}")
+    if len(controls) != 4 or not all(np.isfinite(c) and c > 0 for c in controls):
+        raise ValueError(f"four positive control weights are needed, got {controls}")
+    Q = np.zeros((state_size, state_size))
+    Q[np.arange(6), np.arange(6)] = rigid
+    return Q, np.diag(controls)
+
+
 def paper_weights(linear: LinearModel) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The paper's Q = 250 I on the rigid-body displacements [R_f, θ_f] and R = diag(...).
 
@@ -206,9 +238,7 @@ def paper_weights(linear: LinearModel) -> tuple[NDArray[np.float64], NDArray[np.
         Weights of Eq. (18): Q (n × n), zero but for the first six diagonal entries;
         R = diag[1e5, 1e5, 1e5, 1e6] on [elevator, aileron, rudder, thrust].
     """
-    Q = np.zeros((linear.state_size, linear.state_size))
-    Q[np.arange(6), np.arange(6)] = PAPER_Q_RIGID
-    return Q, np.diag(PAPER_R)
+    return lqr_weights(linear.state_size)
 
 
 @dataclass(frozen=True)
