@@ -226,3 +226,10 @@ def test_pull_up_lift_is_load_factor_times_weight():
     tip = [model.structure.beam("right_wing").deflection_and_twist(r.q)[0][-1]
            for r in (level, result)]  # fmt: skip
     assert tip[1] > 2.0 * tip[0]  # the wing bends about n times as much
+
+
+def test_a_response_command_that_cannot_trim_says_so_in_one_line_with_status_1(capsys):
+    # gust, turbulence and linearize share the trim step (cli.common.trim_level_flight).
+    assert main(["gust", "twinjet", "--airspeed", "30"]) == 1
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "twinjet" in err and "Traceback" not in err

@@ -18,6 +18,7 @@ from collections.abc import Sequence
 from flexloads import __version__
 from flexloads.cli import flight_commands, response_commands, structure_commands
 from flexloads.cli.common import DEFAULT_MODEL, EXIT_BAD_INPUT, CommandParser, check_options
+from flexloads.dynamics.trim import TrimError
 from flexloads.model import ModelError
 
 __all__ = ["DEFAULT_MODEL", "EXIT_BAD_INPUT", "build_parser", "main"]
@@ -55,7 +56,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status: 0 on success, 2 for bad input.
+        Exit status: 0 on success, 2 for bad input, 1 when the aircraft cannot be trimmed.
     """
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -69,6 +70,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ModelError as exc:
         print(f"flexloads: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except TrimError as exc:  # good input, but no trimmed state there: not a bad-input error
+        print(f"flexloads: {args.model}: {exc}", file=sys.stderr)
+        return 1
     except BrokenPipeError:  # the reader (head, less) closed the pipe: not an error
         sys.stderr.close()
         return 0

@@ -10,6 +10,7 @@ import numpy as np
 from flexloads.atmosphere import isa
 from flexloads.dynamics.eom import FlightModel, build_flight_model
 from flexloads.dynamics.linearize import PAPER_Q_RIGID, PAPER_R, lqr_weights
+from flexloads.dynamics.trim import TrimCondition, TrimResult, trim
 from flexloads.model import ModelError, load_model
 from flexloads.model.schema import Aircraft
 from flexloads.model.variants import with_elastic_axis_offset
@@ -181,3 +182,38 @@ def lqr_weights_of(args: argparse.Namespace, state_size: int) -> tuple[np.ndarra
     except ValueError as exc:
         option = "--lqr-q" if "rigid" in str(exc) else "--lqr-r"
         raise ModelError("command line", option, str(exc)) from None
+
+
+def add_flight_condition(parser: argparse.ArgumentParser) -> None:
+    """``--airspeed``, ``--altitude`` and ``--ea-offset``: the flight condition of a case.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        A sub-command's parser.
+    """
+    parser.add_argument("--airspeed", type=float, default=250.0, help="m/s TAS (250)")
+    parser.add_argument("--altitude", type=float, default=7620.0, help="m (7620)")
+    parser.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
+
+
+def trim_level_flight(args: argparse.Namespace, model: FlightModel) -> TrimResult:
+    """Trim in steady level flight at ``--airspeed`` and ``--altitude``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments.
+    model : FlightModel
+        The flight model.
+
+    Returns
+    -------
+    TrimResult
+        The trimmed state; a `TrimError` propagates to `flexloads.cli.main` (exit 1).
+    """
+    try:
+        condition = TrimCondition(airspeed=args.airspeed, altitude=args.altitude)
+    except ValueError as exc:
+        raise ModelError("command line", "--airspeed", str(exc)) from None
+    return trim(model, condition)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -14,10 +13,12 @@ from flexloads.aero.flutter import aeroelastic_matrices, stability_sweep
 from flexloads.aero.static import divergence
 from flexloads.atmosphere import isa
 from flexloads.cli.common import (
+    add_flight_condition,
     add_lqr_arguments,
     add_model_argument,
     load_flight_model,
     lqr_weights_of,
+    trim_level_flight,
 )
 from flexloads.dynamics.linearize import linearize, lqr_gain, reduce_linear_model
 from flexloads.dynamics.stability import free_aircraft_sweep
@@ -37,9 +38,7 @@ def register(sub: Any) -> None:
     """
     trim_cmd = sub.add_parser("trim", help="steady level flight with static deformation")
     add_model_argument(trim_cmd)
-    trim_cmd.add_argument("--airspeed", type=float, default=250.0, help="m/s TAS (250)")
-    trim_cmd.add_argument("--altitude", type=float, default=7620.0, help="m (7620)")
-    trim_cmd.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
+    add_flight_condition(trim_cmd)
     trim_cmd.add_argument("--flight-path", type=float, default=0.0, help="climb angle, deg")
     trim_cmd.add_argument("--load-factor", type=float, default=1.0, help="pull-up n (1)")
     trim_cmd.add_argument(
@@ -83,9 +82,7 @@ def register(sub: Any) -> None:
 
     lin = sub.add_parser("linearize", help="first-order model about trim: A, B, E, the LQR")
     add_model_argument(lin)
-    lin.add_argument("--airspeed", type=float, default=250.0, help="m/s TAS (250)")
-    lin.add_argument("--altitude", type=float, default=7620.0, help="m (7620)")
-    lin.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
+    add_flight_condition(lin)
     lin.add_argument("--asf", type=int, help="reduce to 6 + N DOF on the N lowest ASF (18)")
     add_lqr_arguments(lin)
     lin.add_argument("--out", help="write the matrices to FILE.npz or FILE.nc")
@@ -116,11 +113,7 @@ def _run_trim(args: argparse.Namespace) -> int:
         air = isa(args.altitude)
     except ValueError as exc:
         raise ModelError("command line", "trim condition", str(exc)) from None
-    try:
-        result = trim(model, condition)
-    except TrimError as exc:
-        print(f"flexloads: {args.model}: {exc}", file=sys.stderr)
-        return 1
+    result = trim(model, condition)
     components = {}
     for beam in model.structure.beams:
         deflection, twist = beam.deflection_and_twist(result.q)
@@ -266,15 +259,7 @@ def _run_linearize(args: argparse.Namespace) -> int:
         raise ModelError(
             "command line", "--asf", f"between 1 and {model.n_elastic}, got {args.asf}"
         )
-    try:
-        condition = TrimCondition(airspeed=args.airspeed, altitude=args.altitude)
-    except ValueError as exc:
-        raise ModelError("command line", "--airspeed", str(exc)) from None
-    try:
-        result = trim(model, condition)
-    except TrimError as exc:
-        print(f"flexloads: {args.model}: {exc}", file=sys.stderr)
-        return 1
+    result = trim_level_flight(args, model)
     linear = linearize(model, result)
     A, B, E, E_lateral = linear.A, linear.B, linear.E, linear.E_lateral
     names = list(model.structure.coordinate_names)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -12,14 +11,16 @@ import numpy as np
 
 from flexloads.atmosphere import SEA_LEVEL_DENSITY, isa
 from flexloads.cli.common import (
+    add_flight_condition,
     add_lqr_arguments,
     add_model_argument,
     load_flight_model,
     lqr_weights_of,
+    trim_level_flight,
 )
 from flexloads.dynamics.eom import FlightModel
 from flexloads.dynamics.linearize import LinearModel, linearize, lqr_gain
-from flexloads.dynamics.trim import TrimCondition, TrimError, TrimResult, trim
+from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import (
     OneMinusCosineGust,
     continuous_turbulence_intensity,
@@ -54,7 +55,7 @@ def register(sub: Any) -> None:
     gust.add_argument("--cs25", action="store_true", help="CS-25.341(a) U_ds for --gradient")
     gust.add_argument("--lateral", action="store_true", help="a lateral gust (on the fin)")
     gust.add_argument("--fg", type=float, help="flight-profile factor F_g with --cs25 (1)")
-    _add_flight_condition(gust)
+    _add_case_arguments(gust)
     gust.add_argument(
         "--method",
         choices=METHODS,
@@ -77,33 +78,23 @@ def register(sub: Any) -> None:
     turbulence.add_argument(
         "--intensity", type=float, help="U_sigma, m/s TAS (default: CS-25's at the altitude × F_g)"
     )
-    _add_flight_condition(turbulence)
+    _add_case_arguments(turbulence)
     turbulence.add_argument("--json", action="store_true", help="print one JSON document")
     turbulence.add_argument("--out", help="folder for turbulence_response.nc")
     turbulence.set_defaults(run=_run_turbulence)
 
 
-def _add_flight_condition(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--airspeed", type=float, default=250.0, help="m/s TAS (250)")
-    parser.add_argument("--altitude", type=float, default=7620.0, help="m (7620)")
-    parser.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
+def _add_case_arguments(parser: argparse.ArgumentParser) -> None:
+    add_flight_condition(parser)
     parser.add_argument("--open-loop", action="store_true", help="no LQR feedback")
     add_lqr_arguments(parser)
 
 
 def _linear_case(
     args: argparse.Namespace, model: FlightModel
-) -> tuple[TrimResult, LinearModel, np.ndarray | None] | None:
-    # Trim, linearize and (unless --open-loop) close the paper's LQR; None if trim fails.
-    try:
-        condition = TrimCondition(airspeed=args.airspeed, altitude=args.altitude)
-    except ValueError as exc:
-        raise ModelError("command line", "--airspeed", str(exc)) from None
-    try:
-        result = trim(model, condition)
-    except TrimError as exc:
-        print(f"flexloads: {args.model}: {exc}", file=sys.stderr)
-        return None
+) -> tuple[TrimResult, LinearModel, np.ndarray | None]:
+    # Trim, linearize and (unless --open-loop) close the LQR of --lqr-q/--lqr-r.
+    result = trim_level_flight(args, model)
     linear = linearize(model, result)
     gain = (
         None
@@ -152,10 +143,7 @@ def _run_gust(args: argparse.Namespace) -> int:
     if args.method == "paper" and args.lateral:
         raise ModelError("command line", "--lateral", "use --method direct or nonlinear")
     gust, description = _gust_of(args, model)
-    case = _linear_case(args, model)
-    if case is None:
-        return 1
-    result, linear, gain = case
+    result, linear, gain = _linear_case(args, model)
     times = np.arange(0.0, args.time + args.dt / 2, args.dt)
     attrs = _case_attrs(args, model, description)
     dataset = fly_gust(model, result, linear, gust, times, method=args.method, gain=gain,
@@ -201,10 +189,7 @@ def _run_turbulence(args: argparse.Namespace) -> int:
         intensity = continuous_turbulence_intensity(
             args.altitude, 1.0 if args.fg is None else args.fg
         )
-    case = _linear_case(args, model)
-    if case is None:
-        return 1
-    result, linear, gain = case
+    result, linear, gain = _linear_case(args, model)
     direction = "lateral" if args.lateral else "vertical"
     description = f"{direction} von Kármán turbulence, U_sigma {intensity:.3f} m/s TAS"
     dataset = turbulence_dataset(model, result, linear, intensity, gain=gain,
