@@ -201,3 +201,52 @@ def test_gust_dataset_tip_motions_are_the_beams_deflection_and_twist(twinjet_cas
         assert float(data.tip_deflection.sel(at)) == pytest.approx(deflection[0], abs=1e-15)
         assert float(data.tip_twist.sel(at)) == pytest.approx(np.degrees(twist[0]), abs=1e-13)
     assert float(np.abs(data.tip_deflection.sel(component="right_wing")).max()) > 1e-3
+
+
+def test_papers_procedure_keeps_its_two_orders_apart(twinjet_case):
+    model, result, linear, gain = twinjet_case
+    gust = OneMinusCosineGust(5.0, 60.0, front=float(model.strips.position[:, 0].max()) + 1.0)
+    data = fly_gust(model, result, linear, gust, np.arange(0.0, 1.0, 0.005), "paper", gain)
+    # x = x⁽⁰⁾ + x⁽¹⁾ (Eq. (20)): angles and (linear) tip motions add up exactly.
+    for name in ("pitch", "roll", "tip_deflection", "tip_twist"):
+        total = data[f"{name}_zero_order"] + data[f"{name}_first_order"]
+        np.testing.assert_allclose(total, data[name], atol=1e-12)
+    # The zero order is rigid (Eq. (15)): no elastic motion in it.
+    assert float(np.abs(data.tip_deflection_zero_order).max()) == 0.0
+    assert float(np.abs(data.plunge_velocity_zero_order).max()) > 0.1
+    assert float(np.abs(data.tip_deflection_first_order).max()) > 1e-4
+    assert data.pitch_first_order.attrs["order"] == "first order"
+
+
+def test_pitch_rate_is_the_derivative_of_the_pitch_angle(twinjet_case):
+    # Wings level, θ̇ = Ω_y (Euler kinematics): an independent check of the rates, which come
+    # from the momenta (V = M(q)⁻¹p) and not from the angles. Applying the exact map to a
+    # first-order state sample by sample would miss this by 0.5 deg/s (13 %): its second-
+    # order terms carry V₀ = 250 m/s and are not small.
+    model, result, linear, gain = twinjet_case
+    gust = OneMinusCosineGust(5.0, 60.0, front=float(model.strips.position[:, 0].max()) + 1.0)
+    times = np.arange(0.0, 1.0, 0.002)
+    data = fly_gust(model, result, linear, gust, times, gain=gain)
+    derivative = np.gradient(data.pitch.values, times)
+    inner = slice(1, -1)  # one-sided differences at the ends
+    peak = float(np.abs(data.pitch_rate).max())
+    assert peak > 1.0
+    np.testing.assert_allclose(data.pitch_rate.values[inner], derivative[inner], atol=1e-3 * peak)
+
+
+@pytest.mark.parametrize("method", ["direct", "paper", "nonlinear"])
+def test_every_method_gives_rates_consistent_with_its_angles(method):
+    from test_trim import two_surface_aircraft
+
+    aircraft, _, _ = two_surface_aircraft(stiffness=3e6)
+    model = build_flight_model(aircraft)
+    result = trim(model, TrimCondition(120.0, 3000.0, free=("pitch", "elevator", "elastic")))
+    linear = linearize(model, result)
+    times = np.arange(0.0, 0.5, 0.002)
+    data = fly_gust(model, result, linear, OneMinusCosineGust(2.0, 20.0, front=10.0), times,
+                    method=method)  # fmt: skip
+    derivative = np.gradient(data.pitch.values, times)
+    peak = float(np.abs(data.pitch_rate).max())
+    assert peak > 1.0
+    # measured 5e-4 of the peak for each method (the difference quotient's own error)
+    np.testing.assert_allclose(data.pitch_rate.values[1:-1], derivative[1:-1], atol=2e-3 * peak)

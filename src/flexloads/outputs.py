@@ -55,6 +55,31 @@ class OutputMatrix:
         return self.C[self.names.index(name)]
 
 
+def velocity_jacobian(model: FlightModel, x0: NDArray[np.float64]) -> NDArray[np.float64]:
+    """∂V/∂x of the velocities V = M(q)⁻¹ p about a state, by complex step.
+
+    Both δq and δp move V: with V₀ ≈ 250 m/s the term ∂(M V₀)/∂q δq is not small against δp.
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model.
+    x0 : ndarray, shape (12 + 2n,)
+        The state [R_f, θ_f, q, p] to linearize about.
+
+    Returns
+    -------
+    ndarray, shape (6 + n, 12 + 2n)
+        δV = J δx (zero columns for R_f and θ_f).
+    """
+    n = model.n_elastic
+    _, _, q0, p0 = model.unpack(x0)
+    J = np.zeros((6 + n, 12 + 2 * n))
+    J[:, 6:] = complex_step_jacobian(lambda z: velocities(model, z[:n], z[n:]),
+                                     np.concatenate([q0, p0]))  # fmt: skip
+    return J
+
+
 def response_outputs(
     model: FlightModel, linear: LinearModel, gain: NDArray[np.float64] | None = None
 ) -> OutputMatrix:
@@ -76,7 +101,6 @@ def response_outputs(
     """
     n = model.n_elastic
     size = 12 + 2 * n
-    _, _, q0, p0 = model.unpack(linear.x0)
     names: list[str] = []
     units: list[str] = []
     rows: list[NDArray[np.float64]] = []
@@ -89,10 +113,7 @@ def response_outputs(
 
     for i, name in enumerate(("roll", "pitch", "yaw")):
         add(name, "deg", deg * np.eye(size)[3 + i])
-    # Rates from V = M(q)⁻¹ p: both δq and δp move them (∂(M V)/∂q is not small at 250 m/s).
-    dV = np.zeros((6 + n, size))
-    dV[:, 6:] = complex_step_jacobian(lambda z: velocities(model, z[:n], z[n:]),
-                                      np.concatenate([q0, p0]))  # fmt: skip
+    dV = velocity_jacobian(model, linear.x0)
     add("plunge_velocity", "m/s", dV[2])
     for i, name in enumerate(("roll_rate", "pitch_rate", "yaw_rate")):
         add(name, "deg/s", deg * dV[3 + i])

@@ -75,7 +75,9 @@ def fly_gust(
     Returns
     -------
     xarray.Dataset
-        `flexloads.results.gust_response_dataset`'s variables.
+        `flexloads.results.gust_response_dataset`'s variables, of the total response; with
+        ``method="paper"`` also ``<name>_zero_order`` and ``<name>_first_order`` for pitch,
+        roll, their rates, the plunge velocity and the tip deflections and twists.
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
@@ -106,8 +108,21 @@ def fly_gust(
     at_origin = strip_gust_inputs(model, trim, gust, times)[:, 0]
     case = {"method": method, "control": "open loop" if gain is None else "LQR"}
     case.update(attrs or {})
-    return gust_response_dataset(model, times, linear.x0, perturbation, controls, at_origin,
-                                 case)  # fmt: skip
+    dataset = gust_response_dataset(model, times, linear.x0, perturbation, controls, at_origin,
+                                    case, exact_velocities=method == "nonlinear")  # fmt: skip
+    if method == "paper":
+        # The two orders apart, as the paper plots them: the zero-order rigid plunge and pitch
+        # rates (Figs. 8-9), the first-order angles (Fig. 10) and tip motions (Figs. 12-14).
+        parts = {"zero_order": two.zero_order, "first_order": two.first_order}
+        names = ("pitch", "roll", "pitch_rate", "roll_rate", "plunge_velocity", "tip_deflection",
+                 "tip_twist")  # fmt: skip
+        for order, states in parts.items():
+            part = gust_response_dataset(model, times, linear.x0, states, controls, at_origin, {})
+            for name in names:
+                variable = part[name].copy()
+                variable.attrs["order"] = order.replace("_", " ")
+                dataset[f"{name}_{order}"] = variable
+    return dataset
 
 
 def peak_responses(dataset: xr.Dataset) -> dict[str, Any]:

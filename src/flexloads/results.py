@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 
 from flexloads.dynamics.eom import FlightModel, velocities
 from flexloads.files import atomic_destination
+from flexloads.outputs import velocity_jacobian
 
 
 def gust_response_dataset(
@@ -20,6 +21,7 @@ def gust_response_dataset(
     controls: NDArray[np.float64],
     gust_velocity: NDArray[np.float64],
     attrs: dict,
+    exact_velocities: bool = False,
 ) -> xr.Dataset:
     """The first-order gust response as a Dataset.
 
@@ -39,6 +41,9 @@ def gust_response_dataset(
         Upward gust velocity at O_f's strip-free reference point (m/s), for plotting.
     attrs : dict
         Description of the case (stored as attributes).
+    exact_velocities : bool, optional
+        Velocities V = M(q)⁻¹ p − V₀ evaluated at every sample (for a nonlinear solution);
+        default their first-order part, δV = (∂V/∂x) δx, consistent with a linear solution.
 
     Returns
     -------
@@ -48,12 +53,15 @@ def gust_response_dataset(
     """
     n = model.n_elastic
     q = perturbation[:, 6 : 6 + n]
-    # δV from the states themselves: V = M(q)⁻¹ p about V0; M depends on q, and with
-    # V0 ≈ 250 m/s the term ∂(M V0)/∂q δq is not small against δp.
-    _, _, q0, p0 = model.unpack(reference)
-    V0 = velocities(model, q0, p0)
-    V = np.array([velocities(model, q0 + dq, p0 + dp) - V0
-                  for dq, dp in zip(q, perturbation[:, 6 + n :], strict=True)])  # fmt: skip
+    if exact_velocities:
+        # V = M(q)⁻¹ p at every sample: the nonlinear method's own velocities.
+        _, _, q0, p0 = model.unpack(reference)
+        V0 = velocities(model, q0, p0)
+        V = np.array([velocities(model, q0 + dq, p0 + dp) - V0
+                      for dq, dp in zip(q, perturbation[:, 6 + n :], strict=True)])  # fmt: skip
+    else:
+        # First order: one Jacobian for every sample.
+        V = perturbation @ velocity_jacobian(model, reference).T
     names = [b.name for b in model.structure.beams]
     tip_deflection, tip_twist = [], []
     for beam in model.structure.beams:
