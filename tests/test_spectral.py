@@ -64,3 +64,38 @@ def test_twinjet_closed_loop_turbulence_response_is_resolved_by_the_grid():
     assert fine.A_bar[0] > 0
     assert coarse.A_bar[0] == pytest.approx(fine.A_bar[0], rel=5e-3)
     assert 0.01 < fine.N0[0] < 10.0
+
+
+def test_default_grid_resolves_a_lightly_damped_resonance():
+    # A 50 Hz mode at ζ = 0.02 % (the twin-jet has such modes) beside a slow one; the rate
+    # output is dominated by the resonance, 0.13 rad/s wide. Reference: adaptive quadrature
+    # with the resonance as a break point.
+    from flexloads.spectral import frequency_grid
+
+    blocks = []
+    for f, zeta in ((0.5, 0.3), (50.0, 2e-4)):
+        w = 2 * np.pi * f
+        blocks.append(np.array([[0.0, 1.0], [-(w**2), -2 * zeta * w]]))
+    A = np.block([[blocks[0], np.zeros((2, 2))], [np.zeros((2, 2)), blocks[1]]])
+    E = np.array([[0.0], [1.0], [0.0], [3e3]])
+    C = np.array([[0.0, 1.0, 0.0, 1.0]])
+
+    def integrand(w, power):
+        H = C @ np.linalg.solve(1j * w * np.eye(4) - A, E[:, 0])
+        return abs(H[0]) ** 2 * _gust_psd(w) * w**power
+
+    w50 = 2 * np.pi * 50.0
+    pieces = ((1e-3, w50 - 1), (w50 - 1, w50 + 1), (w50 + 1, 2000.0))
+    moments = [sum(quad(integrand, a, b, args=(p,), limit=500, epsabs=0, epsrel=1e-10)[0]
+                   for a, b in pieces) for p in (0, 2)]  # fmt: skip
+    A_bar, N0 = np.sqrt(moments[0]), np.sqrt(moments[1] / moments[0]) / (2 * np.pi)
+    default = turbulence_response(A, E, C, np.zeros(1), V)
+    assert default.A_bar[0] == pytest.approx(A_bar, rel=1e-3)  # measured 6e-4
+    assert default.N0[0] == pytest.approx(N0, rel=1e-5)
+    assert default.N0_tail_share[0] < 0.05  # nothing left at the grid's end
+    # What the grid is for: a plain log grid of as many points misses a quarter of Ā.
+    plain = turbulence_response(
+        A, E, C, np.zeros(1), V, omega=np.logspace(-3, np.log10(2000), 4000)
+    )
+    assert plain.A_bar[0] < 0.8 * A_bar
+    assert len(frequency_grid(A)) < 4000 + 2 * 161 + 1

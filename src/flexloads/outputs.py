@@ -13,8 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from flexloads.derivatives import complex_step_jacobian
-from flexloads.dynamics.eom import FlightModel, velocities
+from flexloads.dynamics.eom import FlightModel, velocity_jacobian
 from flexloads.dynamics.linearize import LinearModel
 
 CONTROL_NAMES = ("elevator", "aileron", "rudder", "throttle")
@@ -53,31 +52,6 @@ class OutputMatrix:
             Its row.
         """
         return self.C[self.names.index(name)]
-
-
-def velocity_jacobian(model: FlightModel, x0: NDArray[np.float64]) -> NDArray[np.float64]:
-    """∂V/∂x of the velocities V = M(q)⁻¹ p about a state, by complex step.
-
-    Both δq and δp move V: with V₀ ≈ 250 m/s the term ∂(M V₀)/∂q δq is not small against δp.
-
-    Parameters
-    ----------
-    model : FlightModel
-        The flight model.
-    x0 : ndarray, shape (12 + 2n,)
-        The state [R_f, θ_f, q, p] to linearize about.
-
-    Returns
-    -------
-    ndarray, shape (6 + n, 12 + 2n)
-        δV = J δx (zero columns for R_f and θ_f).
-    """
-    n = model.n_elastic
-    _, _, q0, p0 = model.unpack(x0)
-    J = np.zeros((6 + n, 12 + 2 * n))
-    J[:, 6:] = complex_step_jacobian(lambda z: velocities(model, z[:n], z[n:]),
-                                     np.concatenate([q0, p0]))  # fmt: skip
-    return J
 
 
 def response_outputs(

@@ -257,6 +257,15 @@ def turbulence_dataset(
         "psd": (("omega", "output"), result.psd, {"units": "output² per rad/s per (m/s)²"}),
         "A_bar": (("output",), result.A_bar, {"units": "output per m/s"}),
         "N0": (("output",), result.N0, {"units": "Hz"}),
+        "N0_tail_share": (
+            ("output",),
+            result.N0_tail_share,
+            {
+                "units": "1",
+                "meaning": "share of the integral of omega^2 PSD in "
+                "the grid's top octave; not small: N0 not converged",
+            },
+        ),
         "design_increment": (("output",), intensity * result.A_bar, {"units": "output"}),
     }
     return xr.Dataset(data, coords=coords, attrs=case)

@@ -8,9 +8,8 @@ import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
 
-from flexloads.dynamics.eom import FlightModel, velocities
+from flexloads.dynamics.eom import FlightModel, velocities, velocity_jacobian
 from flexloads.files import atomic_destination
-from flexloads.outputs import velocity_jacobian
 
 
 def gust_response_dataset(
@@ -116,28 +115,6 @@ def write_netcdf(dataset: xr.Dataset, path: str | Path) -> Path:
     path = Path(path)
     with atomic_destination(path) as temporary:
         dataset.to_netcdf(temporary, engine="scipy")
-    return path
-
-
-def write_npz(path: str | Path, **arrays: NDArray) -> Path:
-    """Write arrays to a NumPy ``.npz`` file so that an interruption leaves no half file.
-
-    Parameters
-    ----------
-    path : str or Path
-        Destination file (``.npz``).
-    **arrays : ndarray
-        The arrays, by name.
-
-    Returns
-    -------
-    Path
-        The file written.
-    """
-    path = Path(path)
-    with atomic_destination(path) as temporary:
-        with open(temporary, "wb") as stream:  # a file object: savez adds no ".npz"
-            np.savez(stream, **arrays)
     return path
 
 

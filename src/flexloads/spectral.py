@@ -35,12 +35,16 @@ class TurbulenceResponse:
         σ_y / σ_w (output per m/s).
     N0 : ndarray, shape (m,)
         Characteristic frequency, zero crossings with positive slope per second (Hz).
+    N0_tail_share : ndarray, shape (m,)
+        Share of ∫ω²Φ_y in the grid's top octave: not small means N₀ is set by what lies at
+        the grid's end (quasi-steady strips force every mode fully) and is not converged.
     """
 
     omega: NDArray[np.float64]
     psd: NDArray[np.float64]
     A_bar: NDArray[np.float64]
     N0: NDArray[np.float64]
+    N0_tail_share: NDArray[np.float64]
 
 
 def strip_delays(strip_x: NDArray[np.float64], airspeed: float) -> NDArray[np.float64]:
@@ -86,8 +90,8 @@ def turbulence_response(
     airspeed : float
         Airspeed (m/s), for the conversion of spatial to temporal frequency.
     omega : ndarray, optional
-        Frequencies (rad/s) to integrate over; default 4000 points log-spaced from 1e-3 to
-        2000 rad/s.
+        Frequencies (rad/s) to integrate over; default `frequency_grid(A)`: 4000 points
+        log-spaced from 1e-3 to 2000 rad/s and 81 across every resonance.
     scale : float, optional
         Scale of turbulence L (m).
 
@@ -96,7 +100,7 @@ def turbulence_response(
     TurbulenceResponse
         PSDs, Ā and N₀ of every output.
     """
-    w = np.logspace(-3, np.log10(2000.0), 4000) if omega is None else np.asarray(omega)
+    w = frequency_grid(A) if omega is None else np.asarray(omega, dtype=float)
     n = A.shape[0]
     H = np.empty((len(w), C.shape[0]), dtype=complex)
     identity = np.eye(n)
@@ -108,6 +112,49 @@ def turbulence_response(
     variance = np.trapezoid(psd, w, axis=0)
     second = np.trapezoid(psd * (w**2)[:, None], w, axis=0)
     A_bar = np.sqrt(variance)
+    top = w >= w[-1] / 2.0
+    tail = np.trapezoid((psd * (w**2)[:, None])[top], w[top], axis=0) if top.sum() > 1 else 0.0
     with np.errstate(invalid="ignore", divide="ignore"):
         N0 = np.sqrt(second / variance) / (2 * np.pi)
-    return TurbulenceResponse(omega=w, psd=psd, A_bar=A_bar, N0=N0)
+        tail_share = tail / second
+    return TurbulenceResponse(omega=w, psd=psd, A_bar=A_bar, N0=N0, N0_tail_share=tail_share)
+
+
+def frequency_grid(
+    A: NDArray[np.float64],
+    low: float = 1e-3,
+    high: float = 2000.0,
+    points: int = 4000,
+    per_mode: int = 161,
+) -> NDArray[np.float64]:
+    """Frequencies that resolve every resonance of A: a log grid plus points at each mode.
+
+    A log grid alone under-resolves lightly damped structural modes (a 50 Hz mode at 1 %
+    damping is 6 rad/s wide, at 0.02 % only 0.13: a log grid of 4000 points spaces 1.1 rad/s
+    there); each oscillatory root σ ± iω_d adds `per_mode` points ω_d + |σ| sinh(u), u
+    evenly over ±7, fine at the peak and reaching ±550|σ| into the tails.
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+        State matrix.
+    low, high : float, optional
+        Range (rad/s).
+    points : int, optional
+        Log-spaced points.
+    per_mode : int, optional
+        Points added across each resonance.
+
+    Returns
+    -------
+    ndarray
+        Sorted, unique frequencies (rad/s).
+    """
+    grid = [np.logspace(np.log10(low), np.log10(high), points)]
+    for root in np.linalg.eigvals(A):
+        if root.imag > 0 and low < root.imag < high:
+            # Fine at the peak, coarser into the tails: ω_d + σ sinh(u), u over ±7 (±550 σ).
+            sigma = max(abs(root.real), 1e-6 * root.imag)
+            grid.append(root.imag + sigma * np.sinh(np.linspace(-7.0, 7.0, per_mode)))
+    w = np.concatenate(grid)
+    return np.unique(w[(w >= low) & (w <= high)])

@@ -12,6 +12,7 @@ One module per group of sub-commands, each registering its own parsers:
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -58,6 +59,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     int
         Exit status: 0 on success, 2 for bad input, 1 when the aircraft cannot be trimmed.
     """
+    # A batch scheduler's SIGTERM ends the run like Ctrl-C: files being written are removed,
+    # finished ones stay (flexloads.files).
+    signal.signal(signal.SIGTERM, _exit_on_signal)
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:
@@ -79,3 +83,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except OSError as exc:  # e.g. --out in a folder that does not exist
         print(f"flexloads: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+
+
+def _exit_on_signal(signum: int, frame: object) -> None:
+    raise SystemExit(128 + signum)

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import warnings
 from typing import NoReturn
 
 import numpy as np
 
 from flexloads.atmosphere import isa
 from flexloads.dynamics.eom import FlightModel, build_flight_model
-from flexloads.dynamics.linearize import PAPER_Q_RIGID, PAPER_R, lqr_weights
+from flexloads.dynamics.linearize import PAPER_Q_RIGID, PAPER_R, lqr_gain, lqr_weights
 from flexloads.dynamics.trim import TrimCondition, TrimResult, trim
 from flexloads.model import ModelError, load_model
 from flexloads.model.schema import Aircraft
@@ -93,6 +94,8 @@ def check_options(args: argparse.Namespace) -> None:
             raise ModelError("command line", "--component", "is only used with --clamped")
     if hasattr(args, "lqr_r"):
         lqr_weights_of(args, 6)  # checked before any trim is spent on a bad weight
+        if getattr(args, "open_loop", False) and (args.lqr_q, args.lqr_r) != (None, None):
+            raise ModelError("command line", "--lqr-q/--lqr-r", "are not used with --open-loop")
     if args.command in ("gust", "turbulence") and args.fg is not None:
         if args.command == "gust" and not args.cs25:
             raise ModelError("command line", "--fg", "is only used with --cs25")
@@ -152,14 +155,14 @@ def add_lqr_arguments(parser: argparse.ArgumentParser) -> None:
     parser : argparse.ArgumentParser
         A sub-command's parser.
     """
-    parser.add_argument("--lqr-q", type=float, default=PAPER_Q_RIGID,
+    parser.add_argument("--lqr-q", type=float,
                         help=f"Q on the rigid-body displacements ({PAPER_Q_RIGID:g})")  # fmt: skip
-    parser.add_argument("--lqr-r", default=",".join(f"{r:g}" for r in PAPER_R),
-                        help="R on elevator,aileron,rudder,thrust (1e5,1e5,1e5,1e6)")  # fmt: skip
+    parser.add_argument("--lqr-r", help="R on elevator,aileron,rudder,thrust "
+                        f"({','.join(f'{r:g}' for r in PAPER_R)})")  # fmt: skip
 
 
 def lqr_weights_of(args: argparse.Namespace, state_size: int) -> tuple[np.ndarray, np.ndarray]:
-    """Q and R from ``--lqr-q`` and ``--lqr-r``.
+    """Q and R from ``--lqr-q`` and ``--lqr-r`` (the paper's where not given).
 
     Parameters
     ----------
@@ -173,15 +176,49 @@ def lqr_weights_of(args: argparse.Namespace, state_size: int) -> tuple[np.ndarra
     Q, R : ndarray
         `flexloads.dynamics.linearize.lqr_weights`.
     """
+    rigid = PAPER_Q_RIGID if args.lqr_q is None else args.lqr_q
+    controls = PAPER_R
+    if args.lqr_r is not None:
+        try:
+            controls = tuple(float(r) for r in args.lqr_r.split(","))
+        except ValueError:
+            raise ModelError(
+                "command line", "--lqr-r", f"{args.lqr_r!r}: give four numbers"
+            ) from None
     try:
-        controls = tuple(float(r) for r in args.lqr_r.split(","))
-    except ValueError:
-        raise ModelError("command line", "--lqr-r", f"{args.lqr_r!r}: give four numbers") from None
-    try:
-        return lqr_weights(state_size, args.lqr_q, controls)  # type: ignore[arg-type]
+        return lqr_weights(state_size, rigid, controls)  # type: ignore[arg-type]
     except ValueError as exc:
         option = "--lqr-q" if "rigid" in str(exc) else "--lqr-r"
         raise ModelError("command line", option, str(exc)) from None
+
+
+def lqr_gain_of(args: argparse.Namespace, A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """The LQR gain of Eq. (18) with the command line's weights.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments (``--lqr-q``, ``--lqr-r``).
+    A : ndarray, shape (s, s)
+        State matrix.
+    B : ndarray, shape (s, 4)
+        Control matrix.
+
+    Returns
+    -------
+    ndarray, shape (4, s)
+        G, u = −G x.
+    """
+    weights = lqr_weights_of(args, A.shape[0])
+    try:
+        with warnings.catch_warnings():  # scipy's casts warn on the way to the failure
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return lqr_gain(A, B, *weights)
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        # Riccati solvers fail for weights many decades apart: say so, in one line.
+        problem = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise ModelError("command line", "--lqr-q/--lqr-r",
+                         f"no LQR gain with these weights ({problem})") from None  # fmt: skip
 
 
 def add_flight_condition(parser: argparse.ArgumentParser) -> None:

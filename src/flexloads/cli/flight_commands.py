@@ -17,15 +17,17 @@ from flexloads.cli.common import (
     add_lqr_arguments,
     add_model_argument,
     load_flight_model,
+    lqr_gain_of,
     lqr_weights_of,
     trim_level_flight,
 )
-from flexloads.dynamics.linearize import linearize, lqr_gain, reduce_linear_model
+from flexloads.dynamics.linearize import linearize, reduce_linear_model
 from flexloads.dynamics.stability import free_aircraft_sweep
 from flexloads.dynamics.trim import DEFAULT_FREE, TrimCondition, TrimError, trim
+from flexloads.files import write_npz
 from flexloads.model import ModelError
 from flexloads.modes import reduce_model, solve_modes
-from flexloads.results import linear_model_dataset, state_names, write_netcdf, write_npz
+from flexloads.results import linear_model_dataset, state_names, write_netcdf
 
 
 def register(sub: Any) -> None:
@@ -270,7 +272,7 @@ def _run_linearize(args: argparse.Namespace) -> int:
         A, B, E, E_lateral = reduced.A, reduced.B, reduced.E, reduced.E_lateral
         names = names[:6] + [f"ASF {6 + k + 1}" for k in range(args.asf)]
     states = state_names(names)
-    gain = lqr_gain(A, B, *lqr_weights_of(args, len(states)))
+    gain = lqr_gain_of(args, A, B)
     document = {
         "model": model.aircraft.name,
         "airspeed_m_s": args.airspeed,
@@ -282,7 +284,8 @@ def _run_linearize(args: argparse.Namespace) -> int:
         "out": None,
     }
     if out is not None:
-        gain_text = f"LQR, Eq. (18), Q {args.lqr_q:g}, R {args.lqr_r}"
+        Q, R = lqr_weights_of(args, 6)
+        gain_text = f"LQR, Eq. (18), Q {Q[0, 0]:g} on R_f and theta_f, R diag {np.diag(R).tolist()}"
         attrs = {"model": model.aircraft.name, "airspeed_m_s": args.airspeed,
                  "altitude_m": args.altitude, "gain": gain_text}  # fmt: skip
         if out.suffix == ".nc":

@@ -15,11 +15,11 @@ from flexloads.cli.common import (
     add_lqr_arguments,
     add_model_argument,
     load_flight_model,
-    lqr_weights_of,
+    lqr_gain_of,
     trim_level_flight,
 )
 from flexloads.dynamics.eom import FlightModel
-from flexloads.dynamics.linearize import LinearModel, linearize, lqr_gain
+from flexloads.dynamics.linearize import LinearModel, linearize
 from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import (
     OneMinusCosineGust,
@@ -36,6 +36,8 @@ from flexloads.response import (
     turbulence_dataset,
 )
 from flexloads.results import write_netcdf
+
+N0_TAIL_LIMIT = 0.05  # share of ∫ω²Φ in the grid's top octave above which N₀ is flagged
 
 
 def register(sub: Any) -> None:
@@ -96,11 +98,7 @@ def _linear_case(
     # Trim, linearize and (unless --open-loop) close the LQR of --lqr-q/--lqr-r.
     result = trim_level_flight(args, model)
     linear = linearize(model, result)
-    gain = (
-        None
-        if args.open_loop
-        else lqr_gain(linear.A, linear.B, *lqr_weights_of(args, linear.state_size))
-    )
+    gain = None if args.open_loop else lqr_gain_of(args, linear.A, linear.B)
     return result, linear, gain
 
 
@@ -200,10 +198,11 @@ def _run_turbulence(args: argparse.Namespace) -> int:
         written = str(write_netcdf(dataset, Path(args.out) / "turbulence_response.nc"))
     rows = [
         {"output": str(name), "units": str(unit), "A_bar": float(a), "N0_hz": _finite(n0),
-         "design_increment": float(d)}
-        for name, unit, a, n0, d in zip(dataset.output.values, dataset.units.values,
-                                        dataset.A_bar.values, dataset.N0.values,
-                                        dataset.design_increment.values, strict=True)
+         "N0_converged": bool(share < N0_TAIL_LIMIT), "design_increment": float(d)}
+        for name, unit, a, n0, share, d in zip(
+            dataset.output.values, dataset.units.values, dataset.A_bar.values,
+            dataset.N0.values, dataset.N0_tail_share.values, dataset.design_increment.values,
+            strict=True)
     ]  # fmt: skip
     if args.json:
         document = {"case": description, "control": dataset.attrs["control"],
@@ -214,8 +213,12 @@ def _run_turbulence(args: argparse.Namespace) -> int:
     print(f"{'output':>28} {'A-bar (per m/s)':>16} {'N0 (Hz)':>9} {'U_sigma*A-bar':>14}  unit")
     for row in rows:
         n0 = "-" if row["N0_hz"] is None else f"{row['N0_hz']:.3f}"
+        n0 += "" if row["N0_converged"] else "?"
         print(f"{row['output']:>28} {row['A_bar']:>16.5g} {n0:>9} "
               f"{row['design_increment']:>14.5g}  {row['units']}")  # fmt: skip
+    if not all(row["N0_converged"] for row in rows):
+        print(f"?: more than {N0_TAIL_LIMIT:.0%} of the integral of ω²Φ lies in the top octave "
+              "of the grid: that N0 is not converged")  # fmt: skip
     if written:
         print(f"spectra written to {written}")
     return 0

@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from flexloads.aero.strips import StripGeometry, build_strips, strip_loads
 from flexloads.atmosphere import G0
+from flexloads.derivatives import complex_step_jacobian
 from flexloads.dynamics.kinematics import euler_rates, rotation_to_body
 from flexloads.model.schema import Aircraft
 from flexloads.structure import Structure, build_structure
@@ -323,6 +324,31 @@ def velocities(model: FlightModel, q: NDArray, p: NDArray) -> NDArray:
         [V_f, Ω_f, s].
     """
     return np.linalg.solve(mass_matrix(model.structure.nodes, q), p)
+
+
+def velocity_jacobian(model: FlightModel, x0: NDArray[np.float64]) -> NDArray[np.float64]:
+    """∂V/∂x of the velocities V = M(q)⁻¹ p about a state, by complex step.
+
+    Both δq and δp move V: with V₀ ≈ 250 m/s the term ∂(M V₀)/∂q δq is not small against δp.
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model.
+    x0 : ndarray, shape (12 + 2n,)
+        The state [R_f, θ_f, q, p] to linearize about.
+
+    Returns
+    -------
+    ndarray, shape (6 + n, 12 + 2n)
+        δV = J δx (zero columns for R_f and θ_f).
+    """
+    n = model.n_elastic
+    _, _, q0, p0 = model.unpack(x0)
+    J = np.zeros((6 + n, 12 + 2 * n))
+    J[:, 6:] = complex_step_jacobian(lambda z: velocities(model, z[:n], z[n:]),
+                                     np.concatenate([q0, p0]))  # fmt: skip
+    return J
 
 
 def rhs(

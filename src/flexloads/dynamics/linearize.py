@@ -20,6 +20,7 @@ from flexloads.derivatives import complex_step_jacobian
 from flexloads.dynamics.eom import FlightModel, rhs
 from flexloads.dynamics.kinematics import rotation_to_body
 from flexloads.dynamics.trim import TrimResult
+from flexloads.files import write_npz
 
 # Eq. (18) weights of the paper (NOTES.md).
 PAPER_Q_RIGID = 250.0
@@ -323,7 +324,7 @@ def reduce_linear_model(
 
 
 def save_linear_model(linear: LinearModel, path: str) -> None:
-    """Write A, B, E, x0, u0 and the drift to a NumPy ``.npz`` file.
+    """Write A, B, E, x0, u0 and the drift to a NumPy ``.npz`` file, atomically.
 
     Parameters
     ----------
@@ -332,8 +333,8 @@ def save_linear_model(linear: LinearModel, path: str) -> None:
     path : str
         Destination (``.npz``).
     """
-    np.savez(path, A=linear.A, B=linear.B, E=linear.E, E_lateral=linear.E_lateral,
-             x0=linear.x0, u0=linear.u0, drift=linear.drift)  # fmt: skip
+    write_npz(path, A=linear.A, B=linear.B, E=linear.E, E_lateral=linear.E_lateral,
+              x0=linear.x0, u0=linear.u0, drift=linear.drift)  # fmt: skip
 
 
 def to_statespace(linear: LinearModel, gust_columns: bool = True):

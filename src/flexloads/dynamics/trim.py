@@ -25,6 +25,8 @@ from flexloads.dynamics.eom import FlightModel, generalized_forces, momentum_rat
 from flexloads.dynamics.kinematics import rotation_to_body
 from flexloads.structure.inertia import mass_matrix
 
+MACH_LIMIT = 1.0
+
 # Rigid and control trim variables, in the order of the unknown vector; angles in degrees.
 VARIABLES = ("pitch", "bank", "elevator", "aileron", "rudder", "throttle", "flight_path")
 DEFAULT_FREE = ("pitch", "elevator", "aileron", "rudder", "throttle", "elastic")
@@ -92,6 +94,11 @@ class TrimCondition:
         for name, value in self.fixed.items():
             if not np.isfinite(value):
                 raise ValueError(f"fixed: {name} must be finite, got {value}")
+        # Quasi-steady strip theory is subsonic; far beyond it the trim only wanders.
+        mach = self.airspeed / isa(self.altitude).speed_of_sound
+        if mach >= MACH_LIMIT:
+            where = f"{self.airspeed:g} m/s is Mach {mach:.2f} at {self.altitude:g} m"
+            raise ValueError(f"airspeed {where}: strip theory here is for Mach < {MACH_LIMIT:g}")
 
 
 @dataclass(frozen=True)
