@@ -1,10 +1,12 @@
-"""Small model dictionaries for the tests (parsed with `flexloads.model.parse_model`)."""
+"""Small models for the tests: dictionaries for `flexloads.model.parse_model`, and parsed ones."""
 
 from __future__ import annotations
 
 import copy
 
 import numpy as np
+
+from flexloads.model import parse_model
 
 
 def uniform_beam(
@@ -216,3 +218,65 @@ def mutated(model, update):
     out = copy.deepcopy(model)
     update(out)
     return out
+
+
+def _lifting_surface(name, kind, y_sign, x, length, chord, slope, incidence, stiffness):
+    n = 20
+    r = np.linspace(length / (2 * n), length - length / (2 * n), n).tolist()
+    return {
+        "name": name,
+        "kind": kind,
+        "parent": "fuselage",
+        "parent_station": -x if x < 0 else 0.0,
+        "origin": [x, 0.0, 0.0],
+        "axis": "right" if y_sign > 0 else "left",
+        "incidence_deg": incidence,
+        "length": length,
+        "sections": {
+            "station": r,
+            "mass": 5.0,
+            "inertia_span": 0.5,
+            "EI": stiffness,
+            "GJ": stiffness,
+        },
+        "strips": {"station": r, "chord": chord, "lift_slope": slope},
+    }
+
+
+def two_surface_aircraft(stiffness=1e14):
+    """Unswept wing and tail on a fuselage, everything at z = 0, no drag, no thrust."""
+    wing = dict(x=0.0, length=6.0, chord=1.5, slope=5.5, incidence=1.0)
+    tail = dict(x=-6.0, length=2.0, chord=0.8, slope=3.5, incidence=-1.5)
+    components = [
+        {"name": "fuselage", "kind": "fuselage", "origin": [0.0, 0.0, 0.0], "axis": "aft",
+         "length": 7.0,
+         "sections": {"station": [0.5 + i for i in range(7)], "mass": 40.0, "EI": stiffness,
+                      "EI_lateral": stiffness, "GJ": stiffness, "inertia_span": 5.0}},
+    ]  # fmt: skip
+    for side, sign in (("right", 1), ("left", -1)):
+        components.append(
+            _lifting_surface(
+                f"{side}_wing",
+                "wing",
+                sign,
+                wing["x"],
+                wing["length"],
+                wing["chord"],
+                wing["slope"],
+                wing["incidence"],
+                stiffness,
+            )
+        )
+        components.append(_lifting_surface(f"{side}_tail", "horizontal_tail", sign, tail["x"],
+                                   tail["length"], tail["chord"], tail["slope"],
+                                   tail["incidence"], stiffness))  # fmt: skip
+    data = {
+        "name": "two-surface",
+        "components": components,
+        # payload well forward: c.g. 0.65 m ahead of the neutral point, a stable aircraft
+        "point_masses": [{"name": "payload", "mass": 900.0, "position": [2.5, 0.0, 0.0]}],
+        "controls": [{"name": "elevator", "surfaces": [
+            {"component": "right_tail", "stations": [0.0, 2.0], "dcl": 1.8},
+            {"component": "left_tail", "stations": [0.0, 2.0], "dcl": 1.8}]}],
+    }  # fmt: skip
+    return parse_model(data), wing, tail

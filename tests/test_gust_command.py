@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 import xarray as xr
-from test_trim import two_surface_aircraft
+from models import two_surface_aircraft
 
 from flexloads.cli import main
 

@@ -2,6 +2,7 @@
 and the atomic writers' guarantees."""
 
 import json
+import os
 import stat
 
 import numpy as np
@@ -33,6 +34,11 @@ def test_linearize_command_writes_the_library_matrices_to_netcdf(tmp_path, capsy
     np.testing.assert_allclose(data.G.values, G, rtol=1e-8, atol=1e-10 * np.abs(G).max())
     assert list(data.state.values[:6]) == ["R_x", "R_y", "R_z", "roll", "pitch", "yaw"]
     assert data.state.values[-1].startswith("p:")
+    # What δx is about: the trim and its drift along the path (x = x0 + drift·t + δx).
+    np.testing.assert_allclose(data.x0.values, linear.x0)
+    np.testing.assert_allclose(data.drift.values[:3], linear.drift[:3])
+    assert float(data.strip_delay.min()) == 0.0 and float(data.strip_delay.max()) > 0.01
+    assert data.attrs["lqr_q_rigid"] == 250.0 and "ea_offset_m" not in data.attrs
 
 
 def test_linearize_command_reduces_to_the_papers_24_dof(tmp_path, capsys):
@@ -44,7 +50,11 @@ def test_linearize_command_reduces_to_the_papers_24_dof(tmp_path, capsys):
         assert data["A"].shape == (48, 48) and data["E"].shape[0] == 48
         assert np.all(np.linalg.eigvals(data["A"] - data["B"] @ data["G"]).real < 0)
         assert list(data["states"][6:8]) == ["q:ASF 7", "q:ASF 8"]
-    assert stat.S_IMODE(path.stat().st_mode) & 0o044  # readable by others, not mkstemp's 0600
+        assert data["expand"].shape == (76, 48) and float(data["airspeed_m_s"]) == 250.0
+    # a plain file's permissions under the process's umask, not mkstemp's private 0600
+    umask = os.umask(0o022)
+    os.umask(umask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~umask
     assert not list(tmp_path.glob(".*.tmp"))
 
 

@@ -4,7 +4,7 @@ the LQR gain against python-control's."""
 import control
 import numpy as np
 import pytest
-from test_trim import two_surface_aircraft
+from models import two_surface_aircraft
 
 from flexloads.dynamics.eom import build_flight_model, rhs
 from flexloads.dynamics.linearize import (

@@ -6,6 +6,7 @@ import json
 import numpy as np
 import pytest
 import xarray as xr
+from models import two_surface_aircraft
 
 from flexloads.cli import main
 from flexloads.dynamics.eom import build_flight_model, velocities
@@ -82,12 +83,14 @@ def test_turbulence_frequency_response_matches_a_sinusoidal_gust_flown_in_time(
     gust_psd = von_karman_psd(omega / AIRSPEED) / AIRSPEED
     H = np.sqrt(data.psd.values[0] / gust_psd)
     dt = 0.002
-    times = np.arange(0.0, 30.0, dt)
+    times = np.arange(0.0, 40.0 + 10.0 / frequency_hz, dt)  # settle 40 s, then fit ten periods
     field = _FrozenSine(omega / AIRSPEED)
     inputs = strip_gust_inputs(model, result, field, times + dt / 2)
     states = simulate_linear(linear.A - linear.B @ gain, linear.E, inputs, dt)
     y = states @ response_outputs(model, linear, gain).C.T
-    last = slice(len(times) - round(10 / frequency_hz / dt), None)  # ten periods
+    start = len(times) - round(10 / frequency_hz / dt)
+    assert start > 0
+    last = slice(start, None)  # the last ten periods
     basis = np.column_stack([np.cos(omega * times[last]), np.sin(omega * times[last])])
     coefficients, *_ = np.linalg.lstsq(basis, y[last], rcond=None)
     amplitude = np.hypot(*coefficients)
@@ -236,8 +239,6 @@ def test_pitch_rate_is_the_derivative_of_the_pitch_angle(twinjet_case):
 
 @pytest.mark.parametrize("method", ["direct", "paper", "nonlinear"])
 def test_every_method_gives_rates_consistent_with_its_angles(method):
-    from test_trim import two_surface_aircraft
-
     aircraft, _, _ = two_surface_aircraft(stiffness=3e6)
     model = build_flight_model(aircraft)
     result = trim(model, TrimCondition(120.0, 3000.0, free=("pitch", "elevator", "elastic")))
@@ -250,3 +251,17 @@ def test_every_method_gives_rates_consistent_with_its_angles(method):
     assert peak > 1.0
     # measured 5e-4 of the peak for each method (the difference quotient's own error)
     np.testing.assert_allclose(data.pitch_rate.values[1:-1], derivative[1:-1], atol=2e-3 * peak)
+
+
+def test_turbulence_of_an_unstable_system_is_refused(twinjet_case):
+    from dataclasses import replace
+
+    from flexloads.response import UnstableCaseError
+
+    model, result, linear, _ = twinjet_case
+    # Every root moved 0.5 1/s to the right: the open loop becomes unstable.
+    shifted = replace(linear, A=linear.A + 0.5 * np.eye(linear.state_size))
+    with pytest.raises(UnstableCaseError, match=r"open loop is unstable: root \+0\.5"):
+        turbulence_dataset(model, result, shifted, 1.0)
+    # The twin-jet itself is open-loop stable but for its neutral position and heading.
+    assert turbulence_dataset(model, result, linear, 1.0, omega=np.array([1.0])).psd.size

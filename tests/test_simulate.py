@@ -3,14 +3,15 @@ nonlinear one as the gust amplitude falls."""
 
 import numpy as np
 import pytest
-from test_trim import two_surface_aircraft
+from comparisons import gust_errors_against_nonlinear
+from models import two_surface_aircraft
 
 from flexloads.dynamics.eom import build_flight_model
 from flexloads.dynamics.linearize import linearize, strip_gust_inputs
 from flexloads.dynamics.trim import TrimCondition, trim
 from flexloads.gust import OneMinusCosineGust
 from flexloads.model import load_model
-from flexloads.simulate import discretize, simulate_linear, simulate_nonlinear
+from flexloads.simulate import discretize, simulate_linear
 
 
 def test_discretization_is_exact_for_a_held_input():
@@ -36,30 +37,6 @@ def flexible_two_surface():
     model = build_flight_model(aircraft)
     result = trim(model, TrimCondition(120.0, 3000.0, free=("pitch", "elevator", "elastic")))
     return model, result, linearize(model, result)
-
-
-def gust_errors_against_nonlinear(model, result, linear, amplitudes, dt=0.002, time=0.5):
-    """Relative error of the direct (b) and the paper's (a) responses against the nonlinear
-    one (c), for each gust amplitude."""
-    from flexloads.simulate import simulate_two_step
-
-    times = np.arange(0.0, time + dt / 2, dt)
-    errors = {"direct": [], "paper": []}
-    for amplitude in amplitudes:
-        gust = OneMinusCosineGust(amplitude, 20.0, front=10.0)
-        # the input held over each step is sampled at its middle: second order in dt
-        w = strip_gust_inputs(model, result, gust, times + dt / 2)
-        direct = simulate_linear(linear.A, linear.E, w, dt)
-        paper = simulate_two_step(model, result, linear, gust, times, gust_inputs=w).total
-        nonlinear = simulate_nonlinear(
-            model, linear.x0, linear.u0, result.density, times, wind=gust,
-            jacobian=linear.A, rtol=1e-9, atol=1e-9,
-        )  # fmt: skip
-        reference = nonlinear.states - linear.x0 - np.outer(times, linear.drift)
-        size = np.linalg.norm(reference)
-        errors["direct"].append(np.linalg.norm(reference - direct) / size)
-        errors["paper"].append(np.linalg.norm(reference - paper) / size)
-    return {name: np.array(values) for name, values in errors.items()}
 
 
 def test_linear_gust_responses_converge_to_the_nonlinear_one(flexible_two_surface):

@@ -4,76 +4,15 @@ import json
 
 import numpy as np
 import pytest
+from models import two_surface_aircraft
 
 from flexloads.atmosphere import isa
 from flexloads.cli import main
 from flexloads.dynamics.eom import build_flight_model, generalized_forces
 from flexloads.dynamics.trim import TrimCondition, TrimError, trim
 from flexloads.mass_properties import mass_properties
-from flexloads.model import load_model, parse_model
+from flexloads.model import load_model
 from flexloads.model.variants import with_elastic_axis_offset
-
-
-def _surface(name, kind, y_sign, x, length, chord, slope, incidence, stiffness):
-    n = 20
-    r = np.linspace(length / (2 * n), length - length / (2 * n), n).tolist()
-    return {
-        "name": name,
-        "kind": kind,
-        "parent": "fuselage",
-        "parent_station": -x if x < 0 else 0.0,
-        "origin": [x, 0.0, 0.0],
-        "axis": "right" if y_sign > 0 else "left",
-        "incidence_deg": incidence,
-        "length": length,
-        "sections": {
-            "station": r,
-            "mass": 5.0,
-            "inertia_span": 0.5,
-            "EI": stiffness,
-            "GJ": stiffness,
-        },
-        "strips": {"station": r, "chord": chord, "lift_slope": slope},
-    }
-
-
-def two_surface_aircraft(stiffness=1e14):
-    """Unswept wing and tail on a fuselage, everything at z = 0, no drag, no thrust."""
-    wing = dict(x=0.0, length=6.0, chord=1.5, slope=5.5, incidence=1.0)
-    tail = dict(x=-6.0, length=2.0, chord=0.8, slope=3.5, incidence=-1.5)
-    components = [
-        {"name": "fuselage", "kind": "fuselage", "origin": [0.0, 0.0, 0.0], "axis": "aft",
-         "length": 7.0,
-         "sections": {"station": [0.5 + i for i in range(7)], "mass": 40.0, "EI": stiffness,
-                      "EI_lateral": stiffness, "GJ": stiffness, "inertia_span": 5.0}},
-    ]  # fmt: skip
-    for side, sign in (("right", 1), ("left", -1)):
-        components.append(
-            _surface(
-                f"{side}_wing",
-                "wing",
-                sign,
-                wing["x"],
-                wing["length"],
-                wing["chord"],
-                wing["slope"],
-                wing["incidence"],
-                stiffness,
-            )
-        )
-        components.append(_surface(f"{side}_tail", "horizontal_tail", sign, tail["x"],
-                                   tail["length"], tail["chord"], tail["slope"],
-                                   tail["incidence"], stiffness))  # fmt: skip
-    data = {
-        "name": "two-surface",
-        "components": components,
-        # payload well forward: c.g. 0.65 m ahead of the neutral point, a stable aircraft
-        "point_masses": [{"name": "payload", "mass": 900.0, "position": [2.5, 0.0, 0.0]}],
-        "controls": [{"name": "elevator", "surfaces": [
-            {"component": "right_tail", "stations": [0.0, 2.0], "dcl": 1.8},
-            {"component": "left_tail", "stations": [0.0, 2.0], "dcl": 1.8}]}],
-    }  # fmt: skip
-    return parse_model(data), wing, tail
 
 
 def test_rigid_two_surface_aircraft_trims_as_in_closed_form():

@@ -20,8 +20,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests"))
 
-from test_simulate import gust_errors_against_nonlinear
-from test_trim import two_surface_aircraft
+from comparisons import gust_errors_against_nonlinear
+from models import two_surface_aircraft
 
 from flexloads.dynamics.eom import build_flight_model
 from flexloads.dynamics.linearize import linearize

@@ -20,17 +20,22 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from flexloads.dynamics.eom import FlightModel
-from flexloads.dynamics.kinematics import rotation_to_body
-from flexloads.dynamics.linearize import LinearModel, strip_gust_inputs
+from flexloads.dynamics.linearize import LinearModel, strip_delays_along_path, strip_gust_inputs
 from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import VON_KARMAN_SCALE, OneMinusCosineGust
 from flexloads.model.schema import Aircraft
 from flexloads.outputs import response_outputs
 from flexloads.results import gust_response_dataset
 from flexloads.simulate import simulate_linear, simulate_nonlinear, simulate_two_step
-from flexloads.spectral import strip_delays, turbulence_response
+from flexloads.spectral import turbulence_response
 
 Method = Literal["direct", "paper", "nonlinear"]
+
+
+class UnstableCaseError(ValueError):
+    """The linear system of a frequency-domain case has a root in the right half-plane."""
+
+
 METHODS: tuple[str, ...] = ("direct", "paper", "nonlinear")
 PEAK_NAMES = ("pitch", "roll", "pitch_rate", "roll_rate", "elevator", "aileron", "rudder",
               "throttle")  # fmt: skip
@@ -223,6 +228,12 @@ def turbulence_dataset(
     attrs : dict, optional
         Case description stored with the result.
 
+    Raises
+    ------
+    UnstableCaseError
+        If the (open or closed loop) system has a root with a positive real part. Neutral
+        roots (position, heading) are allowed: they do not enter the outputs.
+
     Returns
     -------
     xarray.Dataset
@@ -236,13 +247,17 @@ def turbulence_dataset(
         raise ValueError(f"direction must be vertical or lateral, got {direction!r}")
     outputs = response_outputs(model, linear, gain)
     closed = linear.A if gain is None else linear.A - linear.B @ gain
-    # Penetration delays along the flight path (the field is frozen, the aircraft flies
-    # through it at the trimmed velocity).
-    C_body = rotation_to_body(trim.angles)
-    path = C_body.T @ trim.V[:3]
-    airspeed = float(np.linalg.norm(path))
-    inertial = (model.strips.position + model.strips.Phi @ trim.q) @ C_body
-    delays = strip_delays(inertial @ (path / airspeed), airspeed)
+    roots = np.linalg.eigvals(closed)
+    size = max(1.0, float(np.abs(roots).max()))
+    unstable = roots[roots.real > 1e-9 * size]
+    if unstable.size:
+        # A spectrum of an unstable system means nothing: say which root, and stop.
+        worst = unstable[np.argmax(unstable.real)]
+        loop = "open" if gain is None else "closed"
+        root = f"{worst.real:+.4g} ± {abs(worst.imag):.4g}i 1/s"
+        raise UnstableCaseError(f"the {loop} loop is unstable: root {root}")
+    airspeed = float(np.linalg.norm(trim.V[:3]))
+    delays = strip_delays_along_path(model, trim)
     E = linear.E_lateral if direction == "lateral" else linear.E
     result = turbulence_response(closed, E, outputs.C, delays, airspeed, omega=omega,
                                  scale=scale)  # fmt: skip
@@ -254,8 +269,12 @@ def turbulence_dataset(
               "units": ("output", list(outputs.units)),
               "omega": ("omega", result.omega, {"units": "rad/s"})}  # fmt: skip
     data = {
-        "psd": (("omega", "output"), result.psd, {"units": "output² per rad/s per (m/s)²"}),
-        "A_bar": (("output",), result.A_bar, {"units": "output per m/s"}),
+        "psd": (
+            ("omega", "output"),
+            result.psd,
+            {"units": "the output's squared per rad/s, per (m/s)² of sigma_w²"},
+        ),
+        "A_bar": (("output",), result.A_bar, {"units": "the output's (units coordinate) per m/s"}),
         "N0": (("output",), result.N0, {"units": "Hz"}),
         "N0_tail_share": (
             ("output",),
@@ -266,6 +285,10 @@ def turbulence_dataset(
                 "the grid's top octave; not small: N0 not converged",
             },
         ),
-        "design_increment": (("output",), intensity * result.A_bar, {"units": "output"}),
+        "design_increment": (
+            ("output",),
+            intensity * result.A_bar,
+            {"units": "the output's (units coordinate)"},
+        ),
     }
     return xr.Dataset(data, coords=coords, attrs=case)

@@ -21,6 +21,7 @@ from flexloads.cli import flight_commands, response_commands, structure_commands
 from flexloads.cli.common import DEFAULT_MODEL, EXIT_BAD_INPUT, CommandParser, check_options
 from flexloads.dynamics.trim import TrimError
 from flexloads.model import ModelError
+from flexloads.response import UnstableCaseError
 
 __all__ = ["DEFAULT_MODEL", "EXIT_BAD_INPUT", "build_parser", "main"]
 
@@ -74,7 +75,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ModelError as exc:
         print(f"flexloads: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except TrimError as exc:  # good input, but no trimmed state there: not a bad-input error
+    except (TrimError, UnstableCaseError) as exc:  # good input, but no answer there
         print(f"flexloads: {args.model}: {exc}", file=sys.stderr)
         return 1
     except BrokenPipeError:  # the reader (head, less) closed the pipe: not an error

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import warnings
+from pathlib import Path
 from typing import NoReturn
 
 import numpy as np
@@ -92,6 +93,15 @@ def check_options(args: argparse.Namespace) -> None:
             raise ModelError("command line", "--clamped", "needs --component NAME")
         if args.component and not args.clamped:
             raise ModelError("command line", "--component", "is only used with --clamped")
+    out = getattr(args, "out", None)
+    if out is not None:  # before any computation is spent on a result that cannot be written
+        folder_wanted = args.command in ("gust", "turbulence")
+        if not out.strip():
+            raise ModelError("command line", "--out", "is empty")
+        if folder_wanted and Path(out).exists() and not Path(out).is_dir():
+            raise ModelError("command line", "--out", f"{out} is a file: give a folder")
+        if not folder_wanted and Path(out).is_dir():
+            raise ModelError("command line", "--out", f"{out} is a folder: give a file name")
     if hasattr(args, "lqr_r"):
         lqr_weights_of(args, 6)  # checked before any trim is spent on a bad weight
         if getattr(args, "open_loop", False) and (args.lqr_q, args.lqr_r) != (None, None):
@@ -140,7 +150,10 @@ def load_flight_model(args: argparse.Namespace) -> FlightModel:
     """
     aircraft, structure = load_structure(args.model)
     if getattr(args, "ea_offset", None) is not None:
-        aircraft = with_elastic_axis_offset(aircraft, args.ea_offset)
+        try:
+            aircraft = with_elastic_axis_offset(aircraft, args.ea_offset)
+        except ValueError as exc:
+            raise ModelError("command line", "--ea-offset", str(exc)) from None
         structure = build_structure(aircraft)
     if not aircraft.components or all(c.strips is None for c in aircraft.components):
         raise ModelError(args.model, "components", "no component has aerodynamic strips")

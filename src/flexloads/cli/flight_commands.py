@@ -21,7 +21,7 @@ from flexloads.cli.common import (
     lqr_weights_of,
     trim_level_flight,
 )
-from flexloads.dynamics.linearize import linearize, reduce_linear_model
+from flexloads.dynamics.linearize import linearize, reduce_linear_model, strip_delays_along_path
 from flexloads.dynamics.stability import free_aircraft_sweep
 from flexloads.dynamics.trim import DEFAULT_FREE, TrimCondition, TrimError, trim
 from flexloads.files import write_npz
@@ -264,13 +264,15 @@ def _run_linearize(args: argparse.Namespace) -> int:
     result = trim_level_flight(args, model)
     linear = linearize(model, result)
     A, B, E, E_lateral = linear.A, linear.B, linear.E, linear.E_lateral
-    names = list(model.structure.coordinate_names)
+    full_names = list(model.structure.coordinate_names)
+    names, expand = full_names, None
     if args.asf is not None:
         modes = solve_modes(model.structure, count=args.asf)
         basis = reduce_model(model.structure, modes, args.asf).basis
         reduced = reduce_linear_model(model, result, linear, basis)
         A, B, E, E_lateral = reduced.A, reduced.B, reduced.E, reduced.E_lateral
-        names = names[:6] + [f"ASF {6 + k + 1}" for k in range(args.asf)]
+        names = full_names[:6] + [f"ASF {6 + k + 1}" for k in range(args.asf)]
+        expand = reduced.expand
     states = state_names(names)
     gain = lqr_gain_of(args, A, B)
     document = {
@@ -285,13 +287,29 @@ def _run_linearize(args: argparse.Namespace) -> int:
     }
     if out is not None:
         Q, R = lqr_weights_of(args, 6)
-        gain_text = f"LQR, Eq. (18), Q {Q[0, 0]:g} on R_f and theta_f, R diag {np.diag(R).tolist()}"
         attrs = {"model": model.aircraft.name, "airspeed_m_s": args.airspeed,
-                 "altitude_m": args.altitude, "gain": gain_text}  # fmt: skip
+                 "altitude_m": args.altitude, "lqr_q_rigid": float(Q[0, 0]),
+                 "lqr_r": np.diag(R).tolist(),
+                 "perturbation": "x = x0 + drift*t + dx; reduced: dx = expand @ x_r"}  # fmt: skip
+        if args.ea_offset is not None:
+            attrs["ea_offset_m"] = args.ea_offset
+        data = linear_model_dataset(A, B, E, E_lateral, states, gain, attrs)
+        data = data.assign_coords(full_state=state_names(full_names)).assign(
+            x0=("full_state", linear.x0, {"meaning": "trimmed state"}),
+            drift=("full_state", linear.drift, {"meaning": "dx0/dt along the flight path"}),
+            u0=("control", linear.u0, {"meaning": "trimmed controls (rad, throttle 1)"}),
+            strip_delay=("strip", strip_delays_along_path(model, result),
+                         {"units": "s", "meaning": "gust penetration delay from the foremost"}),
+        )  # fmt: skip
+        if expand is not None:
+            data = data.assign(expand=(("full_state", "state_in"), expand))
         if out.suffix == ".nc":
-            write_netcdf(linear_model_dataset(A, B, E, E_lateral, states, gain, attrs), out)
+            write_netcdf(data, out)
         else:
-            write_npz(out, A=A, B=B, E=E, E_lateral=E_lateral, G=gain, states=np.array(states))
+            arrays = {name: data[name].values for name in data.data_vars}
+            arrays |= {"states": np.array(states), "full_states": data.full_state.values}
+            arrays |= {key: np.array(value) for key, value in attrs.items()}
+            write_npz(out, **arrays)
         document["out"] = str(out)
     if args.json:
         print(json.dumps(document, indent=2))

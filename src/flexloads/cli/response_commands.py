@@ -103,9 +103,11 @@ def _linear_case(
 
 
 def _case_attrs(args: argparse.Namespace, model: FlightModel, description: str) -> dict:
-    return {"model": model.aircraft.name, "case": description,
-            "airspeed_m_s": args.airspeed, "altitude_m": args.altitude,
-            "ea_offset_m": float("nan") if args.ea_offset is None else args.ea_offset}  # fmt: skip
+    attrs = {"model": model.aircraft.name, "case": description,
+             "airspeed_m_s": args.airspeed, "altitude_m": args.altitude}  # fmt: skip
+    if args.ea_offset is not None:
+        attrs["ea_offset_m"] = args.ea_offset
+    return attrs
 
 
 def _gust_of(args: argparse.Namespace, model: FlightModel) -> tuple[OneMinusCosineGust, str]:

@@ -165,6 +165,32 @@ def strip_gust_inputs(
     return out
 
 
+def strip_delays_along_path(model: FlightModel, trim: TrimResult) -> NDArray[np.float64]:
+    """Time for a frozen gust field to travel from the foremost strip to each strip (s).
+
+    Measured along the trimmed flight path: the aircraft flies through the field at its
+    trimmed velocity, as `strip_gust_inputs` lets it.
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model.
+    trim : TrimResult
+        The trimmed state (attitude, deformation, velocity).
+
+    Returns
+    -------
+    ndarray, shape (n_strips,)
+        τ_k ≥ 0 (s), zero for the foremost strip.
+    """
+    C = rotation_to_body(trim.angles)
+    path = C.T @ trim.V[0:3]
+    speed = float(np.linalg.norm(path))
+    inertial = (model.strips.position + model.strips.Phi @ trim.q) @ C
+    along = inertial @ (path / speed)
+    return (along.max() - along) / speed
+
+
 def lqr_gain(
     A: NDArray[np.float64],
     B: NDArray[np.float64],

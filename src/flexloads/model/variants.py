@@ -40,14 +40,28 @@ def with_elastic_axis_offset(
     -------
     Aircraft
         A new, validated model.
+
+    Raises
+    ------
+    ValueError
+        If the offset is not finite or lies farther from the r.a than the largest chord of a
+        changed component with strips.
     """
     unknown = set(carry) - {"cg", "ac"}
     if unknown:
         raise ValueError(f"carry takes 'cg' and 'ac', not {sorted(unknown)}")
+    if not np.isfinite(offset):
+        raise ValueError(f"the e.a offset must be finite, got {offset}")
     data = aircraft.model_dump(mode="python", exclude_none=True)
     for component in data["components"]:
         if component["kind"] not in kinds:
             continue
+        strips = component.get("strips")
+        if strips is not None:
+            chord = float(np.max(strips["chord"]))
+            if abs(offset) > chord:
+                raise ValueError(f"an e.a {offset:g} m from the r.a lies outside the chord of "
+                                 f"{component['name']} ({chord:g} m at the most)")  # fmt: skip
         sections = component["sections"]
         shift = offset - np.asarray(sections.get("ea_offset", 0.0), dtype=float)
         sections["ea_offset"] = float(offset)
