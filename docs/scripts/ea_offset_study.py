@@ -10,7 +10,8 @@ trimmed, linearized, put under the paper's LQR and flown through the paper's gus
 - ``paper study``: the e.a alone moves (Table 2), bending energy on the e.a curvature;
 - ``paper energy``: the same with the paper's strain energy (bending on the r.a curvature);
 - ``aero arm only``: the section c.g. moves with the e.a, so only the a.c.-to-e.a arm changes;
-- ``inertia only``: the strips' a.c. moves with the e.a, so only the c.g.-to-e.a arm changes.
+- ``inertia only``: the strips' a.c. moves with the e.a, so only the c.g.-to-e.a arm changes;
+- ``whole section``: c.g. and a.c. move with the e.a: the wing is moved aft, not changed.
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ from flexloads.simulate import simulate_two_step
 
 ROOT = Path(__file__).resolve().parents[2]
 OFFSETS = (-0.3, -0.1, -0.03, 0.0, 0.03, 0.1, 0.3)
-VARIANTS = ("paper study", "paper energy", "aero arm only", "inertia only")
+VARIANTS = ("paper study", "paper energy", "aero arm only", "inertia only", "whole section")
 QUANTITIES = {
     "pitch": ("peak pitch", "deg"),
     "wing_deflection": ("wing-tip deflection", "m"),
@@ -47,7 +48,8 @@ def variant(base, offset: float, name: str):
     """The twin-jet with its wings' and tails' e.a at `offset`, per variant."""
     if name == "paper energy":
         return with_elastic_axis_offset(base.model_copy(update={"strain_energy": "paper"}), offset)
-    carry = {"aero arm only": ("cg",), "inertia only": ("ac",)}.get(name, ())
+    carry = {"aero arm only": ("cg",), "inertia only": ("ac",),
+             "whole section": ("cg", "ac")}.get(name, ())  # fmt: skip
     return with_elastic_axis_offset(base, offset, carry=carry)
 
 

@@ -34,7 +34,8 @@ def with_elastic_axis_offset(
         What moves with the e.a, by the same chordwise shift: ``"cg"`` the sections' c.g.,
         ``"ac"`` the strips' aerodynamic centres. Default nothing (the paper's study). With
         ``"ac"`` only the c.g.-to-e.a arm changes, with ``"cg"`` only the a.c.-to-e.a arm:
-        the two effects of the offset, separated.
+        the two effects of the offset, separated. Point masses (engines) never move: with
+        both, the sections are shifted but an engine's arm to the e.a still changes.
 
     Returns
     -------
