@@ -99,3 +99,47 @@ def test_default_grid_resolves_a_lightly_damped_resonance():
     )
     assert plain.A_bar[0] < 0.8 * A_bar
     assert len(frequency_grid(A)) < 4000 + 2 * 161 + 1
+
+
+def test_modal_frequency_response_equals_one_solve_per_frequency():
+    from flexloads.dynamics.eom import build_flight_model
+    from flexloads.dynamics.linearize import (
+        linearize,
+        lqr_gain,
+        paper_weights,
+        strip_delays_along_path,
+    )
+    from flexloads.dynamics.trim import TrimCondition, trim
+    from flexloads.model import load_model
+    from flexloads.outputs import response_outputs
+    from flexloads.spectral import frequency_grid, frequency_response
+
+    model = build_flight_model(load_model("twinjet"))
+    result = trim(model, TrimCondition(250.0, 7620.0))
+    linear = linearize(model, result)
+    G = lqr_gain(linear.A, linear.B, *paper_weights(linear))
+    closed = linear.A - linear.B @ G
+    C = response_outputs(model, linear, G).C
+    delays = strip_delays_along_path(model, result)
+    omega = frequency_grid(closed)[::7]
+    modal = frequency_response(closed, linear.E, C, delays, omega)
+    solved = frequency_response(closed, linear.E, C, delays, omega, method="solve")
+    # The closed loop's eigenvectors have cond(V) ≈ 5e7: ~1e-8 of each output is what is left
+    # (measured: under 1e-8). Outputs zero by symmetry (roll, yaw: 1e-12 of the pitch rate)
+    # are round-off on both sides: against the largest output.
+    size = np.abs(solved).max(axis=0)
+    largest = size.max()
+    error = np.abs(modal - solved).max(axis=0)
+    real = size > 1e-6 * largest
+    assert np.all(error[real] < 1e-7 * size[real])
+    assert np.all(error < 1e-9 * largest)
+
+
+def test_a_defective_state_matrix_falls_back_to_solving():
+    from flexloads.spectral import frequency_response
+
+    A = np.array([[-1.0, 1.0], [0.0, -1.0]])  # a Jordan block: no eigenvector basis
+    E, C = np.array([[0.0], [1.0]]), np.array([[1.0, 0.0]])
+    omega = np.array([0.0, 0.5, 2.0])
+    H = frequency_response(A, E, C, np.zeros(1), omega)
+    np.testing.assert_allclose(H[:, 0], 1.0 / (1j * omega + 1.0) ** 2, rtol=1e-12)

@@ -101,12 +101,7 @@ def turbulence_response(
         PSDs, Ā and N₀ of every output.
     """
     w = frequency_grid(A) if omega is None else np.asarray(omega, dtype=float)
-    n = A.shape[0]
-    H = np.empty((len(w), C.shape[0]), dtype=complex)
-    identity = np.eye(n)
-    for i, wi in enumerate(w):
-        column = E @ np.exp(-1j * wi * delays)
-        H[i] = C @ np.linalg.solve(1j * wi * identity - A, column)
+    H = frequency_response(A, E, C, delays, w)
     gust_psd = von_karman_psd(w / airspeed, sigma=1.0, scale=scale) / airspeed
     psd = np.abs(H) ** 2 * gust_psd[:, None]
     variance = np.trapezoid(psd, w, axis=0)
@@ -118,6 +113,59 @@ def turbulence_response(
         N0 = np.sqrt(second / variance) / (2 * np.pi)
         tail_share = tail / second
     return TurbulenceResponse(omega=w, psd=psd, A_bar=A_bar, N0=N0, N0_tail_share=tail_share)
+
+
+def frequency_response(
+    A: NDArray[np.float64],
+    E: NDArray[np.float64],
+    C: NDArray[np.float64],
+    delays: NDArray[np.float64],
+    omega: NDArray[np.float64],
+    method: str = "modal",
+) -> NDArray[np.complex128]:
+    """H(ω) = C (iωI − A)⁻¹ Σ_k E_k e^(−iωτ_k): outputs per unit gust at the foremost strip.
+
+    ``"modal"`` diagonalizes A once, A = V Λ V⁻¹, so each frequency costs a division and two
+    products instead of a factorization: O(n(m + s)) per frequency against O(n³). Where V
+    is too ill-conditioned for that to be exact (a nearly defective A) it falls back to
+    ``"solve"``, one linear solve per frequency.
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+        State matrix.
+    E : ndarray, shape (n, s)
+        Gust input matrix, one column per strip.
+    C : ndarray, shape (m, n)
+        Output matrix.
+    delays : ndarray, shape (s,)
+        Penetration delay of each strip (s).
+    omega : ndarray, shape (k,)
+        Circular frequencies (rad/s).
+    method : {"modal", "solve"}, optional
+        How to evaluate it.
+
+    Returns
+    -------
+    ndarray, shape (k, m)
+        H at each frequency.
+    """
+    if method not in ("modal", "solve"):
+        raise ValueError(f"method must be 'modal' or 'solve', got {method!r}")
+    omega = np.asarray(omega, dtype=float)
+    phases = np.exp(-1j * np.outer(omega, delays))  # (k, s)
+    if method == "modal":
+        roots, V = np.linalg.eig(A)
+        # cond(V) 1e8 leaves ~1e-8 of the answer: beyond it, the eigenvectors say too little.
+        if np.linalg.cond(V) < 1e8:
+            modal_inputs = np.linalg.solve(V, E) @ phases.T  # (n, k)
+            modal_states = modal_inputs / (1j * omega[None, :] - roots[:, None])
+            return ((C @ V) @ modal_states).T
+    n = A.shape[0]
+    H = np.empty((len(omega), C.shape[0]), dtype=complex)
+    for i, wi in enumerate(omega):
+        H[i] = C @ np.linalg.solve(1j * wi * np.eye(n) - A, E @ phases[i])
+    return H
 
 
 def frequency_grid(
