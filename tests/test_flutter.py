@@ -102,3 +102,36 @@ def test_free_aircraft_sweep_tracks_the_trimmed_eigenvalues():
     oscillatory = f[0] > 1.0
     change = np.abs(np.diff(f[:, oscillatory], axis=0)) / f[0, oscillatory]
     assert change.max() < 0.05
+
+
+def test_free_sweep_command_writes_v_g_and_v_f_data(tmp_path, capsys):
+    import xarray as xr
+
+    path = tmp_path / "free.nc"
+    argv = ["flutter", "twinjet", "--free", "--lqr", "--lqr-q", "500", "--speeds",
+            "240:250:2", "--json", "--out", str(path)]  # fmt: skip
+    assert main(argv) == 0, capsys.readouterr().err
+    document = json.loads(capsys.readouterr().out)
+    data = xr.open_dataset(path)
+    assert data.sigma.shape == (2, 76) and document["out"] == str(path)
+    # V-g and V-f from the same roots: ζ = −σ/|λ|, f = |ω|/2π; stable closed loop: ζ > 0.
+    lam = data.sigma.values + 1j * data.omega.values
+    np.testing.assert_allclose(data.frequency_hz, np.abs(lam.imag) / (2 * np.pi))
+    np.testing.assert_allclose(data.damping_ratio, -lam.real / np.abs(lam))
+    assert np.all(data.damping_ratio > 0)
+    assert np.allclose(np.array(document["frequency_hz"]), data.frequency_hz.values)
+    assert document["unstable_from_m_s"] is None
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["--free", "--lqr-q", "500"], "--free --lqr only"),
+        (["--lqr", "--lqr-r", "1,1,1,1"], "--free --lqr only"),
+        (["--out", "sweep.txt"], ".nc"),
+    ],
+)
+def test_flutter_command_rejects_misplaced_options(argv, needle, capsys):
+    assert main(["flutter", "twinjet", *argv]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and len(err.strip().splitlines()) == 1

@@ -180,3 +180,42 @@ def linear_model_dataset(
     coords = {"state": states, "state_in": states, "control": controls,
               "strip": np.arange(E.shape[1])}  # fmt: skip
     return xr.Dataset(data, coords=coords, attrs=dict(attrs or {}))
+
+
+def stability_dataset(
+    airspeed: NDArray[np.float64], eigenvalues: NDArray[np.complex128], attrs: dict | None = None
+) -> xr.Dataset:
+    """V-g and V-f data of a stability sweep as a Dataset.
+
+    Parameters
+    ----------
+    airspeed : ndarray, shape (k,)
+        Airspeeds (m/s).
+    eigenvalues : ndarray, shape (k, r)
+        Roots at each airspeed, columns tracked mode by mode (1/s).
+    attrs : dict, optional
+        Case description.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``sigma`` and ``omega`` (real and imaginary parts, 1/s and rad/s), ``frequency_hz``,
+        ``damping_ratio`` ζ = −σ/|λ| and ``g`` = 2σ/|ω| (the V-g convention; NaN for real
+        roots), over (airspeed, root).
+    """
+    lam = np.asarray(eigenvalues)
+    size, omega = np.abs(lam), np.abs(lam.imag)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        zeta = np.where(size > 0, -lam.real / size, np.nan)
+        g = np.where(omega > 0, 2 * lam.real / omega, np.nan)
+    dims = ("airspeed", "root")
+    data = {
+        "sigma": (dims, lam.real, {"units": "1/s"}),
+        "omega": (dims, lam.imag, {"units": "rad/s"}),
+        "frequency_hz": (dims, omega / (2 * np.pi), {"units": "Hz"}),
+        "damping_ratio": (dims, zeta, {"units": "1", "meaning": "-sigma/|lambda|"}),
+        "g": (dims, g, {"units": "1", "meaning": "2 sigma/|omega|, positive unstable"}),
+    }
+    coords = {"airspeed": ("airspeed", np.asarray(airspeed, dtype=float), {"units": "m/s"}),
+              "root": np.arange(lam.shape[1])}  # fmt: skip
+    return xr.Dataset(data, coords=coords, attrs=dict(attrs or {}))

@@ -102,10 +102,15 @@ def check_options(args: argparse.Namespace) -> None:
             raise ModelError("command line", "--out", f"{out} is a file: give a folder")
         if not folder_wanted and Path(out).is_dir():
             raise ModelError("command line", "--out", f"{out} is a folder: give a file name")
+        if args.command == "flutter" and Path(out).suffix != ".nc":
+            raise ModelError("command line", "--out", f"{Path(out).name}: give a .nc file")
     if hasattr(args, "lqr_r"):
         lqr_weights_of(args, 6)  # checked before any trim is spent on a bad weight
-        if getattr(args, "open_loop", False) and (args.lqr_q, args.lqr_r) != (None, None):
+        weighted = (args.lqr_q, args.lqr_r) != (None, None)
+        if weighted and getattr(args, "open_loop", False):
             raise ModelError("command line", "--lqr-q/--lqr-r", "are not used with --open-loop")
+        if weighted and args.command == "flutter" and not (args.free and args.lqr):
+            raise ModelError("command line", "--lqr-q/--lqr-r", "are used with --free --lqr only")
     if args.command in ("gust", "turbulence") and args.fg is not None:
         if args.command == "gust" and not args.cs25:
             raise ModelError("command line", "--fg", "is only used with --cs25")
@@ -267,3 +272,19 @@ def trim_level_flight(args: argparse.Namespace, model: FlightModel) -> TrimResul
     except ValueError as exc:
         raise ModelError("command line", "--airspeed", str(exc)) from None
     return trim(model, condition)
+
+
+def finite_or_none(value: float) -> float | None:
+    """A number for a JSON document: ``None`` where it is not finite (JSON has no inf, NaN).
+
+    Parameters
+    ----------
+    value : float
+        The number.
+
+    Returns
+    -------
+    float or None
+        It, or None.
+    """
+    return float(value) if np.isfinite(value) else None

@@ -16,18 +16,25 @@ from flexloads.cli.common import (
     add_flight_condition,
     add_lqr_arguments,
     add_model_argument,
+    finite_or_none,
     load_flight_model,
     lqr_gain_of,
     lqr_weights_of,
     trim_level_flight,
 )
+from flexloads.dynamics.eom import FlightModel
 from flexloads.dynamics.linearize import linearize, reduce_linear_model, strip_delays_along_path
 from flexloads.dynamics.stability import free_aircraft_sweep
 from flexloads.dynamics.trim import DEFAULT_FREE, TrimCondition, TrimError, trim
 from flexloads.files import write_npz
 from flexloads.model import ModelError
 from flexloads.modes import reduce_model, solve_modes
-from flexloads.results import linear_model_dataset, state_names, write_netcdf
+from flexloads.results import (
+    linear_model_dataset,
+    stability_dataset,
+    state_names,
+    write_netcdf,
+)
 
 
 def register(sub: Any) -> None:
@@ -78,7 +85,9 @@ def register(sub: Any) -> None:
         action="store_true",
         help="the free aircraft, trimmed at every airspeed of --speeds",
     )
-    flutter.add_argument("--lqr", action="store_true", help="with --free: the paper's LQR on")
+    flutter.add_argument("--lqr", action="store_true", help="with --free: the LQR on")
+    add_lqr_arguments(flutter)
+    flutter.add_argument("--out", help="write the V-g and V-f data to FILE.nc")
     flutter.add_argument("--json", action="store_true", help="print one JSON document")
     flutter.set_defaults(run=_run_flutter)
 
@@ -208,8 +217,11 @@ def _run_flutter(args: argparse.Namespace) -> int:
     if args.free:
         if args.component:
             raise ModelError("command line", "--free", "is the whole aircraft: no --component")
+        Q, R = lqr_weights_of(args, 6)
         try:
-            free = free_aircraft_sweep(model, speeds, args.altitude, closed_loop=args.lqr)
+            free = free_aircraft_sweep(model, speeds, args.altitude, closed_loop=args.lqr,
+                                       lqr_rigid=float(Q[0, 0]),
+                                       lqr_controls=tuple(np.diag(R)))  # fmt: skip
         except (TrimError, ValueError) as exc:
             raise ModelError("command line", "--speeds", f"cannot trim there: {exc}") from None
         document = {
@@ -218,6 +230,9 @@ def _run_flutter(args: argparse.Namespace) -> int:
             "unstable_from_m_s": free.unstable_from,
             "airspeed_m_s": free.airspeed.tolist(),
             "largest_real_part": [float(np.sort(row.real)[-5]) for row in free.eigenvalues],
+            "frequency_hz": free.frequency_hz.tolist(),
+            "damping_ratio": [[finite_or_none(z) for z in row] for row in free.damping_ratio],
+            "out": _write_sweep(args, free.airspeed, free.eigenvalues, model, "free aircraft"),
         }
         if args.json:
             print(json.dumps(document))
@@ -236,9 +251,11 @@ def _run_flutter(args: argparse.Namespace) -> int:
         "flutter_frequency_hz": sweep.flutter_frequency_hz,
         "divergence_speed_m_s": sweep.divergence_speed,
         "airspeed_m_s": sweep.airspeed.tolist(),
-        "damping": [[float(g) if np.isfinite(g) else None for g in row] for row in sweep.damping],
+        "damping": [[finite_or_none(g) for g in row] for row in sweep.damping],
         "frequency_hz": sweep.frequency_hz.tolist(),
-    }
+        "out": _write_sweep(args, sweep.airspeed, sweep.eigenvalues, model,
+                            f"{args.component} clamped" if args.component else "restrained"),
+    }  # fmt: skip
     if args.json:
         print(json.dumps(document))
         return 0
@@ -345,3 +362,18 @@ def _roots_summary(A: np.ndarray, count: int = 5) -> dict:
             for i in order
         ],
     }
+
+
+def _write_sweep(
+    args: argparse.Namespace,
+    airspeed: np.ndarray,
+    eigenvalues: np.ndarray,
+    model: FlightModel,
+    what: str,
+) -> str | None:
+    if not args.out:
+        return None
+    attrs = {"model": model.aircraft.name, "sweep": what, "altitude_m": args.altitude}
+    if getattr(args, "lqr", False):
+        attrs["control"] = "LQR"
+    return str(write_netcdf(stability_dataset(airspeed, eigenvalues, attrs), args.out))

@@ -14,6 +14,7 @@ from flexloads.cli.common import (
     add_flight_condition,
     add_lqr_arguments,
     add_model_argument,
+    finite_or_none,
     load_flight_model,
     lqr_gain_of,
     trim_level_flight,
@@ -199,7 +200,7 @@ def _run_turbulence(args: argparse.Namespace) -> int:
     if args.out:
         written = str(write_netcdf(dataset, Path(args.out) / "turbulence_response.nc"))
     rows = [
-        {"output": str(name), "units": str(unit), "A_bar": float(a), "N0_hz": _finite(n0),
+        {"output": str(name), "units": str(unit), "A_bar": float(a), "N0_hz": finite_or_none(n0),
          "N0_converged": bool(share < N0_TAIL_LIMIT), "design_increment": float(d)}
         for name, unit, a, n0, share, d in zip(
             dataset.output.values, dataset.units.values, dataset.A_bar.values,
@@ -224,7 +225,3 @@ def _run_turbulence(args: argparse.Namespace) -> int:
     if written:
         print(f"spectra written to {written}")
     return 0
-
-
-def _finite(value: float) -> float | None:
-    return float(value) if np.isfinite(value) else None

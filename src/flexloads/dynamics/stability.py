@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 from scipy.optimize import linear_sum_assignment
 
 from flexloads.dynamics.eom import FlightModel
-from flexloads.dynamics.linearize import linearize, lqr_gain, paper_weights
+from flexloads.dynamics.linearize import PAPER_Q_RIGID, PAPER_R, linearize, lqr_gain, lqr_weights
 from flexloads.dynamics.trim import TrimCondition, trim
 
 
@@ -34,12 +34,26 @@ class FreeAircraftSweep:
     eigenvalues: NDArray[np.complex128]
     unstable_from: float | None
 
+    @property
+    def frequency_hz(self) -> NDArray[np.float64]:
+        """V-f data: |Im λ| / 2π of every tracked root (Hz), shape (k, 12 + 2n)."""
+        return np.abs(self.eigenvalues.imag) / (2 * np.pi)
+
+    @property
+    def damping_ratio(self) -> NDArray[np.float64]:
+        """V-g data: ζ = −Re λ / |λ| of every tracked root (NaN for a zero root)."""
+        size = np.abs(self.eigenvalues)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(size > 0, -self.eigenvalues.real / size, np.nan)
+
 
 def free_aircraft_sweep(
     model: FlightModel,
     airspeeds: NDArray[np.float64],
     altitude: float,
     closed_loop: bool = False,
+    lqr_rigid: float = PAPER_Q_RIGID,
+    lqr_controls: tuple[float, float, float, float] = PAPER_R,
 ) -> FreeAircraftSweep:
     """Trim, linearize and solve the eigenvalues at every airspeed.
 
@@ -52,7 +66,11 @@ def free_aircraft_sweep(
     altitude : float
         Altitude (m).
     closed_loop : bool, optional
-        With the paper's LQR, recomputed at each airspeed.
+        With the LQR of Eq. (18), recomputed at each airspeed.
+    lqr_rigid : float, optional
+        Q on the rigid-body displacements (the paper's 250).
+    lqr_controls : tuple of 4 float, optional
+        R on elevator, aileron, rudder, thrust (the paper's 1e5, 1e5, 1e5, 1e6).
 
     Returns
     -------
@@ -65,7 +83,8 @@ def free_aircraft_sweep(
         linear = linearize(model, trim(model, TrimCondition(float(V), altitude)))
         A = linear.A
         if closed_loop:
-            A = A - linear.B @ lqr_gain(linear.A, linear.B, *paper_weights(linear))
+            weights = lqr_weights(linear.state_size, lqr_rigid, lqr_controls)
+            A = A - linear.B @ lqr_gain(linear.A, linear.B, *weights)
         lam, X = scipy.linalg.eig(A)
         X = X / np.linalg.norm(X, axis=0)
         if previous is not None:
