@@ -219,6 +219,8 @@ def test_papers_procedure_keeps_its_two_orders_apart(twinjet_case):
     assert float(np.abs(data.plunge_velocity_zero_order).max()) > 0.1
     assert float(np.abs(data.tip_deflection_first_order).max()) > 1e-4
     assert data.pitch_first_order.attrs["order"] == "first order"
+    peaks = peak_responses(data)["peaks"]
+    assert peaks["pitch_first_order"] == pytest.approx(float(np.abs(data.pitch_first_order).max()))
 
 
 def test_pitch_rate_is_the_derivative_of_the_pitch_angle(twinjet_case):

@@ -141,10 +141,14 @@ def peak_responses(dataset: xr.Dataset) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``peaks``: pitch, roll (deg), their rates (deg/s), controls (deg, throttle -);
+        ``peaks``: pitch, roll (deg), their rates (deg/s), controls (deg, throttle -), and
+        for the paper's procedure the first-order pitch and roll (deg) apart;
         ``tips``: per component the peak tip deflection (m) and twist (deg).
     """
-    peaks = {name: float(np.abs(dataset[name]).max()) for name in PEAK_NAMES}
+    names = list(PEAK_NAMES)
+    if "pitch_first_order" in dataset:  # the paper's procedure: its Fig. 10 quantities too
+        names += ["pitch_first_order", "roll_first_order"]
+    peaks = {name: float(np.abs(dataset[name]).max()) for name in names}
     tips = {
         str(c): {
             "deflection_m": float(np.abs(dataset.tip_deflection.sel(component=c)).max()),

@@ -160,10 +160,10 @@ def _run_gust(args: argparse.Namespace) -> int:
         print(json.dumps(document, indent=2))
         return 0
     print(f"{description}; {args.method} method, {dataset.attrs['control']}")
-    print("peak first-order responses (absolute):")
+    print("peak responses about the trim (absolute):")
     for name, value in summary["peaks"].items():
         unit = dataset[name].attrs["units"]
-        print(f"  {name:<11} {value:12.5f} {unit}")
+        print(f"  {name:<17} {value:12.5f} {unit}")
     print(f"{'component':>16} {'tip deflection (m)':>19} {'tip twist (deg)':>16}")
     for name, tip in summary["tips"].items():
         print(f"{name:>16} {tip['deflection_m']:>19.5f} {tip['twist_deg']:>16.5f}")
