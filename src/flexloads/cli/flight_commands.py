@@ -63,23 +63,13 @@ def register(sub: Any) -> None:
     trim_cmd.set_defaults(run=_run_trim)
 
     div = sub.add_parser("divergence", help="static aeroelastic divergence")
-    add_model_argument(div)
-    div.add_argument("--component", help="component to clamp at its root (with --clamped)")
-    div.add_argument("--clamped", action="store_true", help="clamp --component at its root")
-    div.add_argument("--density", type=float, help="air density, kg/m³")
-    div.add_argument("--altitude", type=float, default=7620.0, help="m, for the ISA density")
-    div.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
+    _add_aeroelastic_arguments(div)
     div.add_argument("--json", action="store_true", help="print one JSON document")
     div.set_defaults(run=_run_divergence)
 
     flutter = sub.add_parser("flutter", help="V-g sweep: flutter and divergence speeds")
-    add_model_argument(flutter)
-    flutter.add_argument("--component", help="component to clamp at its root (with --clamped)")
-    flutter.add_argument("--clamped", action="store_true", help="clamp --component at its root")
+    _add_aeroelastic_arguments(flutter)
     flutter.add_argument("--speeds", default="5:400:80", help="MIN:MAX:COUNT m/s (5:400:80)")
-    flutter.add_argument("--density", type=float, help="air density, kg/m³")
-    flutter.add_argument("--altitude", type=float, default=7620.0, help="m, for the ISA density")
-    flutter.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
     flutter.add_argument(
         "--free",
         action="store_true",
@@ -99,6 +89,16 @@ def register(sub: Any) -> None:
     lin.add_argument("--out", help="write the matrices to FILE.npz or FILE.nc")
     lin.add_argument("--json", action="store_true", help="print one JSON document")
     lin.set_defaults(run=_run_linearize)
+
+
+def _add_aeroelastic_arguments(parser: argparse.ArgumentParser) -> None:
+    # divergence and flutter: the model, what is clamped, and the air.
+    add_model_argument(parser)
+    parser.add_argument("--component", help="component to clamp at its root (with --clamped)")
+    parser.add_argument("--clamped", action="store_true", help="clamp --component at its root")
+    parser.add_argument("--density", type=float, help="air density, kg/m³")
+    parser.add_argument("--altitude", type=float, default=7620.0, help="m, for the ISA density")
+    parser.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
 
 
 def _run_trim(args: argparse.Namespace) -> int:
