@@ -129,9 +129,34 @@ def test_free_sweep_command_writes_v_g_and_v_f_data(tmp_path, capsys):
         (["--free", "--lqr-q", "500"], "--free --lqr only"),
         (["--lqr", "--lqr-r", "1,1,1,1"], "--free --lqr only"),
         (["--out", "sweep.txt"], ".nc"),
+        (["--lqr"], "add --free"),
+        (["--free", "--density", "0.5"], "--density"),
+        (["--free", "--lqr", "--lqr-q", "inf"], "finite"),
     ],
 )
 def test_flutter_command_rejects_misplaced_options(argv, needle, capsys):
     assert main(["flutter", "twinjet", *argv]) == 2
     err = capsys.readouterr().err
     assert needle in err and len(err.strip().splitlines()) == 1
+
+
+def test_stability_dataset_g_is_the_flutter_sweeps_own(sweep):
+    # Two implementations of g = 2σ/|ω| (positive unstable): the V-g file and the sweep.
+    from flexloads.results import stability_dataset
+
+    _, _, result = sweep
+    data = stability_dataset(result.airspeed, result.eigenvalues)
+    oscillatory = np.isfinite(result.damping) & (np.abs(result.eigenvalues.imag) > 0)
+    np.testing.assert_allclose(data.g.values[oscillatory], result.damping[oscillatory],
+                               rtol=1e-12)  # fmt: skip
+    # Past the flutter speed one root has g > 0, below it none.
+    below = result.airspeed < result.flutter_speed
+    assert np.nanmax(data.g.values[below]) < 0 < np.nanmax(data.g.values[~below])
+
+
+def test_free_sweep_reports_an_lqr_failure_as_such(capsys):
+    argv = ["flutter", "twinjet", "--free", "--lqr", "--lqr-q", "1e-300", "--lqr-r",
+            "1e300,1e300,1e300,1e300", "--speeds", "240:250:2"]  # fmt: skip
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "--lqr-q/--lqr-r: no LQR gain" in err and len(err.strip().splitlines()) == 1

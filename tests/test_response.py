@@ -265,5 +265,13 @@ def test_turbulence_of_an_unstable_system_is_refused(twinjet_case):
     shifted = replace(linear, A=linear.A + 0.5 * np.eye(linear.state_size))
     with pytest.raises(UnstableCaseError, match=r"open loop is unstable: root \+0\.5"):
         turbulence_dataset(model, result, shifted, 1.0)
+    # An undamped mode (a root on the imaginary axis) is refused too: its spectrum is infinite.
+    roots, V = np.linalg.eig(linear.A)
+    k = int(np.argmax(roots.imag))  # the fastest oscillatory root, made undamped
+    roots[k] = 1j * roots[k].imag
+    roots[np.argmin(np.abs(roots - np.conj(roots[k])))] = -1j * roots[k].imag
+    oscillator = replace(linear, A=np.real(V @ np.diag(roots) @ np.linalg.inv(V)))
+    with pytest.raises(UnstableCaseError, match="undamped"):
+        turbulence_dataset(model, result, oscillator, 1.0)
     # The twin-jet itself is open-loop stable but for its neutral position and heading.
     assert turbulence_dataset(model, result, linear, 1.0, omega=np.array([1.0])).psd.size

@@ -122,8 +122,10 @@ def test_modal_frequency_response_equals_one_solve_per_frequency():
     C = response_outputs(model, linear, G).C
     delays = strip_delays_along_path(model, result)
     omega = frequency_grid(closed)[::7]
-    modal = frequency_response(closed, linear.E, C, delays, omega)
+    modal = frequency_response(closed, linear.E, C, delays, omega, method="modal")
     solved = frequency_response(closed, linear.E, C, delays, omega, method="solve")
+    auto = frequency_response(closed, linear.E, C, delays, omega)
+    np.testing.assert_array_equal(auto, modal)  # the check passes: auto kept the modal one
     # The closed loop's eigenvectors have cond(V) ≈ 5e7: ~1e-8 of each output is what is left
     # (measured: under 1e-8). Outputs zero by symmetry (roll, yaw: 1e-12 of the pitch rate)
     # are round-off on both sides: against the largest output.
@@ -143,3 +145,7 @@ def test_a_defective_state_matrix_falls_back_to_solving():
     omega = np.array([0.0, 0.5, 2.0])
     H = frequency_response(A, E, C, np.zeros(1), omega)
     np.testing.assert_allclose(H[:, 0], 1.0 / (1j * omega + 1.0) ** 2, rtol=1e-12)
+    # The modal formula alone is wrong there (the eigenvectors are parallel): what the
+    # a-posteriori check is for.
+    modal = frequency_response(A, E, C, np.zeros(1), omega, method="modal")
+    assert not np.allclose(modal[:, 0], H[:, 0], rtol=1e-6)

@@ -235,8 +235,9 @@ def turbulence_dataset(
     Raises
     ------
     UnstableCaseError
-        If the (open or closed loop) system has a root with a positive real part. Neutral
-        roots (position, heading) are allowed: they do not enter the outputs.
+        If the (open or closed loop) system has a root with a positive or zero real part
+        (unstable or undamped). Neutral roots, |λ| < 1e-6 max|λ| (position, heading), are
+        allowed: they do not enter the outputs.
 
     Returns
     -------
@@ -252,14 +253,16 @@ def turbulence_dataset(
     outputs = response_outputs(model, linear, gain)
     closed = linear.A if gain is None else linear.A - linear.B @ gain
     roots = np.linalg.eigvals(closed)
-    size = max(1.0, float(np.abs(roots).max()))
-    unstable = roots[roots.real > 1e-9 * size]
-    if unstable.size:
-        # A spectrum of an unstable system means nothing: say which root, and stop.
-        worst = unstable[np.argmax(unstable.real)]
+    # Neutral roots (position, heading: |λ| ≈ 0, as in the stability sweeps) do not enter
+    # the outputs; every other root must be damped, or its spectrum is unbounded.
+    neutral = np.abs(roots) < 1e-6 * max(1.0, float(np.abs(roots).max()))
+    undamped = roots[~neutral & (roots.real > -1e-10 * np.abs(roots))]
+    if undamped.size:
+        worst = undamped[np.argmax(undamped.real)]
         loop = "open" if gain is None else "closed"
         root = f"{worst.real:+.4g} ± {abs(worst.imag):.4g}i 1/s"
-        raise UnstableCaseError(f"the {loop} loop is unstable: root {root}")
+        state = "unstable" if worst.real > 1e-10 * abs(worst) else "undamped"
+        raise UnstableCaseError(f"the {loop} loop is {state}: root {root}")
     airspeed = float(np.linalg.norm(trim.V[:3]))
     delays = strip_delays_along_path(model, trim)
     E = linear.E_lateral if direction == "lateral" else linear.E

@@ -91,7 +91,7 @@ def turbulence_response(
         Airspeed (m/s), for the conversion of spatial to temporal frequency.
     omega : ndarray, optional
         Frequencies (rad/s) to integrate over; default `frequency_grid(A)`: 4000 points
-        log-spaced from 1e-3 to 2000 rad/s and 81 across every resonance.
+        log-spaced from 1e-3 to 2000 rad/s and 161 across every resonance.
     scale : float, optional
         Scale of turbulence L (m).
 
@@ -121,14 +121,16 @@ def frequency_response(
     C: NDArray[np.float64],
     delays: NDArray[np.float64],
     omega: NDArray[np.float64],
-    method: str = "modal",
+    method: str = "auto",
 ) -> NDArray[np.complex128]:
     """H(ω) = C (iωI − A)⁻¹ Σ_k E_k e^(−iωτ_k): outputs per unit gust at the foremost strip.
 
     ``"modal"`` diagonalizes A once, A = V Λ V⁻¹, so each frequency costs a division and two
-    products instead of a factorization: O(n(m + s)) per frequency against O(n³). Where V
-    is too ill-conditioned for that to be exact (a nearly defective A) it falls back to
-    ``"solve"``, one linear solve per frequency.
+    products instead of a factorization: O(n(m + s)) per frequency against O(n³); its error
+    grows like eps·cond(V). ``"solve"`` is one linear solve per frequency. ``"auto"`` uses
+    the modal result after checking it against solves at the lowest and highest
+    frequencies and at the least damped resonance (a posteriori: cond(V) alone says little,
+    it depends on how the states are scaled).
 
     Parameters
     ----------
@@ -142,30 +144,45 @@ def frequency_response(
         Penetration delay of each strip (s).
     omega : ndarray, shape (k,)
         Circular frequencies (rad/s).
-    method : {"modal", "solve"}, optional
-        How to evaluate it.
+    method : {"auto", "modal", "solve"}, optional
+        ``"auto"`` (default): modal, checked against ``"solve"`` at a few frequencies and
+        replaced by it where they differ by more than 1e-7 of the response.
 
     Returns
     -------
     ndarray, shape (k, m)
         H at each frequency.
     """
-    if method not in ("modal", "solve"):
-        raise ValueError(f"method must be 'modal' or 'solve', got {method!r}")
+    if method not in ("auto", "modal", "solve"):
+        raise ValueError(f"method must be 'auto', 'modal' or 'solve', got {method!r}")
     omega = np.asarray(omega, dtype=float)
     phases = np.exp(-1j * np.outer(omega, delays))  # (k, s)
+
+    def solved(indices: NDArray[np.int_]) -> NDArray[np.complex128]:
+        identity = np.eye(A.shape[0])
+        return np.array([C @ np.linalg.solve(1j * omega[i] * identity - A, E @ phases[i])
+                         for i in indices]).reshape(len(indices), C.shape[0])  # fmt: skip
+
+    if method == "solve":
+        return solved(np.arange(len(omega)))
+    roots, V = np.linalg.eig(A)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        modal_inputs = np.linalg.solve(V, E) @ phases.T  # (n, k)
+        modal = ((C @ V) @ (modal_inputs / (1j * omega[None, :] - roots[:, None]))).T
     if method == "modal":
-        roots, V = np.linalg.eig(A)
-        # cond(V) 1e8 leaves ~1e-8 of the answer: beyond it, the eigenvectors say too little.
-        if np.linalg.cond(V) < 1e8:
-            modal_inputs = np.linalg.solve(V, E) @ phases.T  # (n, k)
-            modal_states = modal_inputs / (1j * omega[None, :] - roots[:, None])
-            return ((C @ V) @ modal_states).T
-    n = A.shape[0]
-    H = np.empty((len(omega), C.shape[0]), dtype=complex)
-    for i, wi in enumerate(omega):
-        H[i] = C @ np.linalg.solve(1j * wi * np.eye(n) - A, E @ phases[i])
-    return H
+        return modal
+    probes = [0, len(omega) - 1]
+    inside = (roots.imag > omega.min()) & (roots.imag < omega.max())
+    if np.any(inside):  # and at the least damped resonance of the grid
+        damping = -roots.real[inside] / np.abs(roots[inside])
+        peak = roots.imag[inside][np.argmin(damping)]
+        probes.append(int(np.argmin(np.abs(omega - peak))))
+    probes = np.unique(probes)
+    reference = solved(probes)
+    size = np.abs(reference).max()
+    if np.all(np.isfinite(modal)) and np.abs(modal[probes] - reference).max() <= 1e-7 * size:
+        return modal
+    return solved(np.arange(len(omega)))
 
 
 def frequency_grid(
@@ -204,5 +221,6 @@ def frequency_grid(
             # Fine at the peak, coarser into the tails: ω_d + σ sinh(u), u over ±7 (±550 σ).
             sigma = max(abs(root.real), 1e-6 * root.imag)
             grid.append(root.imag + sigma * np.sinh(np.linspace(-7.0, 7.0, per_mode)))
+    grid[0][[0, -1]] = low, high  # logspace's ends are off by an ulp
     w = np.concatenate(grid)
     return np.unique(w[(w >= low) & (w <= high)])

@@ -81,7 +81,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # the reader (head, less) closed the pipe: not an error
         sys.stderr.close()
         return 0
-    except OSError as exc:  # e.g. --out in a folder that does not exist
+    except OSError as exc:  # e.g. --out where a folder cannot be created or written
         print(f"flexloads: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import warnings
 from pathlib import Path
 from typing import NoReturn
 
@@ -11,7 +10,7 @@ import numpy as np
 
 from flexloads.atmosphere import isa
 from flexloads.dynamics.eom import FlightModel, build_flight_model
-from flexloads.dynamics.linearize import PAPER_Q_RIGID, PAPER_R, lqr_gain, lqr_weights
+from flexloads.dynamics.linearize import PAPER_Q_RIGID, PAPER_R, LQRError, lqr_gain, lqr_weights
 from flexloads.dynamics.trim import TrimCondition, TrimResult, trim
 from flexloads.model import ModelError, load_model
 from flexloads.model.schema import Aircraft
@@ -73,7 +72,8 @@ def check_options(args: argparse.Namespace) -> None:
         On the first bad option, naming it.
     """
     numbers = ("airspeed", "altitude", "flight_path", "load_factor", "amplitude", "time", "dt",
-               "density", "gradient", "duration", "ea_offset", "fg", "intensity")  # fmt: skip
+               "density", "gradient", "duration", "ea_offset", "fg", "intensity",
+               "lqr_q")  # fmt: skip
     for name in numbers:
         value = getattr(args, name, None)
         if value is not None and not np.isfinite(value):
@@ -111,6 +111,12 @@ def check_options(args: argparse.Namespace) -> None:
             raise ModelError("command line", "--lqr-q/--lqr-r", "are not used with --open-loop")
         if weighted and args.command == "flutter" and not (args.free and args.lqr):
             raise ModelError("command line", "--lqr-q/--lqr-r", "are used with --free --lqr only")
+    if args.command == "flutter":
+        if args.lqr and not args.free:
+            raise ModelError("command line", "--lqr", "is for the free aircraft: add --free")
+        if args.free and args.density is not None:
+            raise ModelError("command line", "--density", "the free aircraft trims in ISA: "
+                             "give --altitude")  # fmt: skip
     if args.command in ("gust", "turbulence") and args.fg is not None:
         if args.command == "gust" and not args.cs25:
             raise ModelError("command line", "--fg", "is only used with --cs25")
@@ -227,16 +233,10 @@ def lqr_gain_of(args: argparse.Namespace, A: np.ndarray, B: np.ndarray) -> np.nd
     ndarray, shape (4, s)
         G, u = −G x.
     """
-    weights = lqr_weights_of(args, A.shape[0])
     try:
-        with warnings.catch_warnings():  # scipy's casts warn on the way to the failure
-            warnings.simplefilter("ignore", RuntimeWarning)
-            return lqr_gain(A, B, *weights)
-    except (np.linalg.LinAlgError, ValueError) as exc:
-        # Riccati solvers fail for weights many decades apart: say so, in one line.
-        problem = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise ModelError("command line", "--lqr-q/--lqr-r",
-                         f"no LQR gain with these weights ({problem})") from None  # fmt: skip
+        return lqr_gain(A, B, *lqr_weights_of(args, A.shape[0]))
+    except LQRError as exc:
+        raise ModelError("command line", "--lqr-q/--lqr-r", str(exc)) from None
 
 
 def add_flight_condition(parser: argparse.ArgumentParser) -> None:

@@ -23,7 +23,12 @@ from flexloads.cli.common import (
     trim_level_flight,
 )
 from flexloads.dynamics.eom import FlightModel
-from flexloads.dynamics.linearize import linearize, reduce_linear_model, strip_delays_along_path
+from flexloads.dynamics.linearize import (
+    LQRError,
+    linearize,
+    reduce_linear_model,
+    strip_delays_along_path,
+)
 from flexloads.dynamics.stability import free_aircraft_sweep
 from flexloads.dynamics.trim import DEFAULT_FREE, TrimCondition, TrimError, trim
 from flexloads.files import write_npz
@@ -222,6 +227,8 @@ def _run_flutter(args: argparse.Namespace) -> int:
             free = free_aircraft_sweep(model, speeds, args.altitude, closed_loop=args.lqr,
                                        lqr_rigid=float(Q[0, 0]),
                                        lqr_controls=tuple(np.diag(R)))  # fmt: skip
+        except LQRError as exc:
+            raise ModelError("command line", "--lqr-q/--lqr-r", str(exc)) from None
         except (TrimError, ValueError) as exc:
             raise ModelError("command line", "--speeds", f"cannot trim there: {exc}") from None
         document = {
@@ -229,9 +236,10 @@ def _run_flutter(args: argparse.Namespace) -> int:
             "closed_loop": args.lqr,
             "unstable_from_m_s": free.unstable_from,
             "airspeed_m_s": free.airspeed.tolist(),
-            "largest_real_part": [float(np.sort(row.real)[-5]) for row in free.eigenvalues],
+            "largest_real_part": [_largest_real_part(row) for row in free.eigenvalues],
             "frequency_hz": free.frequency_hz.tolist(),
             "damping_ratio": [[finite_or_none(z) for z in row] for row in free.damping_ratio],
+            "g": [[finite_or_none(g) for g in row] for row in free.g],
             "out": _write_sweep(args, free.airspeed, free.eigenvalues, model, "free aircraft"),
         }
         if args.json:
@@ -373,7 +381,23 @@ def _write_sweep(
 ) -> str | None:
     if not args.out:
         return None
-    attrs = {"model": model.aircraft.name, "sweep": what, "altitude_m": args.altitude}
-    if getattr(args, "lqr", False):
-        attrs["control"] = "LQR"
+    attrs = {"model": model.aircraft.name, "sweep": what}
+    if args.density is not None:
+        attrs["density_kg_m3"] = args.density
+    else:
+        attrs["altitude_m"] = args.altitude
+        attrs["density_kg_m3"] = isa(args.altitude).density
+    if args.ea_offset is not None:
+        attrs["ea_offset_m"] = args.ea_offset
+    if args.free:
+        attrs["control"] = "LQR" if args.lqr else "open loop"
+        if args.lqr:
+            Q, R = lqr_weights_of(args, 6)
+            attrs |= {"lqr_q_rigid": float(Q[0, 0]), "lqr_r": np.diag(R).tolist()}
     return str(write_netcdf(stability_dataset(airspeed, eigenvalues, attrs), args.out))
+
+
+def _largest_real_part(roots: np.ndarray) -> float:
+    # Of the roots that are not neutral (position and heading, |λ| ≈ 0).
+    neutral = np.abs(roots) < 1e-6 * max(np.abs(roots).max(), 1.0)
+    return float(roots[~neutral].real.max())

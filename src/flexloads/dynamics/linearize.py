@@ -10,6 +10,7 @@ with h = 1e-30, exact to round-off, no step-size trade-off.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -214,9 +215,25 @@ def lqr_gain(
     -------
     ndarray, shape (m, n)
         G = R⁻¹ Bᵀ P with P the stabilizing solution of the continuous Riccati equation.
+
+    Raises
+    ------
+    LQRError
+        If the Riccati equation has no stabilizing solution that scipy can find (weights
+        many decades apart, an unstabilizable pair (A, B)).
     """
-    P = scipy.linalg.solve_continuous_are(A, B, Q, R)
-    return np.linalg.solve(R, B.T @ P)
+    try:
+        with warnings.catch_warnings():  # scipy's casts warn on the way to a failure
+            warnings.simplefilter("ignore", RuntimeWarning)
+            P = scipy.linalg.solve_continuous_are(A, B, Q, R)
+            return np.linalg.solve(R, B.T @ P)
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        problem = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise LQRError(f"no LQR gain with these weights ({problem})") from None
+
+
+class LQRError(ValueError):
+    """The Riccati equation of the LQR has no (computable) stabilizing solution."""
 
 
 def lqr_weights(

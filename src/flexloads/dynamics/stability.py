@@ -40,6 +40,13 @@ class FreeAircraftSweep:
         return np.abs(self.eigenvalues.imag) / (2 * np.pi)
 
     @property
+    def g(self) -> NDArray[np.float64]:
+        """V-g data in the flutter convention: g = 2 Re λ / |Im λ|, positive unstable (NaN real)."""
+        omega = np.abs(self.eigenvalues.imag)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(omega > 0, 2 * self.eigenvalues.real / omega, np.nan)
+
+    @property
     def damping_ratio(self) -> NDArray[np.float64]:
         """V-g data: ζ = −Re λ / |λ| of every tracked root (NaN for a zero root)."""
         size = np.abs(self.eigenvalues)
