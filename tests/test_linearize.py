@@ -70,6 +70,13 @@ def test_open_loop_is_stable_but_for_position_and_heading(twinjet):
     zero = np.abs(eigenvalues) < 1e-6
     assert zero.sum() == 4  # R_x, R_y, R_z and yaw: nothing restores them
     assert np.all(eigenvalues[~zero].real < 0)
+    # The sweeps' and spectra's own test for neutral roots agrees, with room to spare: the
+    # slowest true mode (the spiral, 2e-3 1/s) is far above its tolerance.
+    from flexloads.dynamics.stability import neutral_roots
+
+    neutral = neutral_roots(eigenvalues)
+    np.testing.assert_array_equal(neutral, zero)
+    assert np.abs(eigenvalues[~neutral]).min() > 1e3 * 1e-9 * np.abs(eigenvalues).max()
 
 
 def test_paper_lqr_stabilizes_and_matches_python_control(twinjet):

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from flexloads.dynamics.eom import FlightModel
 from flexloads.dynamics.linearize import LinearModel, strip_delays_along_path, strip_gust_inputs
+from flexloads.dynamics.stability import neutral_roots
 from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import VON_KARMAN_SCALE, OneMinusCosineGust
 from flexloads.model.schema import Aircraft
@@ -255,7 +256,7 @@ def turbulence_dataset(
     roots = np.linalg.eigvals(closed)
     # Neutral roots (position, heading: |λ| ≈ 0, as in the stability sweeps) do not enter
     # the outputs; every other root must be damped, or its spectrum is unbounded.
-    neutral = np.abs(roots) < 1e-6 * max(1.0, float(np.abs(roots).max()))
+    neutral = neutral_roots(roots)
     undamped = roots[~neutral & (roots.real > -1e-10 * np.abs(roots))]
     if undamped.size:
         worst = undamped[np.argmax(undamped.real)]

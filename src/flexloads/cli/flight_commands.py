@@ -29,7 +29,7 @@ from flexloads.dynamics.linearize import (
     reduce_linear_model,
     strip_delays_along_path,
 )
-from flexloads.dynamics.stability import free_aircraft_sweep
+from flexloads.dynamics.stability import free_aircraft_sweep, neutral_roots
 from flexloads.dynamics.trim import DEFAULT_FREE, TrimCondition, TrimError, trim
 from flexloads.files import write_npz
 from flexloads.model import ModelError
@@ -355,7 +355,7 @@ def _run_linearize(args: argparse.Namespace) -> int:
 
 def _roots_summary(A: np.ndarray, count: int = 5) -> dict:
     roots = np.linalg.eigvals(A)
-    zero = np.abs(roots) < 1e-6 * max(1.0, np.abs(roots).max())
+    zero = neutral_roots(roots)
     oscillatory = roots[(roots.imag > 1e-6) & ~zero]
     zeta = -oscillatory.real / np.abs(oscillatory)
     order = np.argsort(zeta)[:count]
@@ -399,5 +399,5 @@ def _write_sweep(
 
 def _largest_real_part(roots: np.ndarray) -> float:
     # Of the roots that are not neutral (position and heading, |λ| ≈ 0).
-    neutral = np.abs(roots) < 1e-6 * max(np.abs(roots).max(), 1.0)
+    neutral = neutral_roots(roots)
     return float(roots[~neutral].real.max())

@@ -15,6 +15,28 @@ from flexloads.dynamics.linearize import PAPER_Q_RIGID, PAPER_R, linearize, lqr_
 from flexloads.dynamics.trim import TrimCondition, trim
 
 
+def neutral_roots(roots: NDArray[np.complex128]) -> NDArray[np.bool_]:
+    """Which roots are neutral: |λ| < 1e-9 max(|λ|, 1 1/s).
+
+    The free aircraft's position and heading appear in no force, so their columns of A are
+    zero and their roots come out exactly 0. The slowest true mode of the twin-jet (the
+    spiral, 2.0e-3 1/s) is 1.5e-6 of its fastest (1337 1/s): a tolerance of 1e-6 would
+    nearly take it for neutral, 1e-9 leaves three decades.
+
+    Parameters
+    ----------
+    roots : ndarray, shape (r,)
+        Eigenvalues (1/s).
+
+    Returns
+    -------
+    ndarray of bool, shape (r,)
+        True where neutral.
+    """
+    size = np.abs(roots)
+    return size < 1e-9 * max(float(size.max(initial=0.0)), 1.0)
+
+
 @dataclass(frozen=True)
 class FreeAircraftSweep:
     """Eigenvalues of the trimmed aircraft against airspeed.
@@ -99,7 +121,7 @@ def free_aircraft_sweep(
             lam, X = lam[order], X[:, order]
         tracked.append(lam)
         previous = X
-        neutral = np.abs(lam) < 1e-6 * max(np.abs(lam).max(), 1.0)
+        neutral = neutral_roots(lam)
         if unstable is None and np.any(lam.real[~neutral] > 1e-9 * np.abs(lam).max()):
             unstable = float(V)
     return FreeAircraftSweep(airspeed=speeds, eigenvalues=np.array(tracked), unstable_from=unstable)
