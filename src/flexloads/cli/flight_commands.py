@@ -249,6 +249,8 @@ def _run_flutter(args: argparse.Namespace) -> int:
             found = free.unstable_from
             text = "stable over the sweep" if found is None else f"unstable from {found:g} m/s"
             print(f"Trimmed aircraft, {loop}, {speeds[0]:g}-{speeds[-1]:g} m/s: {text}")
+            if document["out"]:
+                print(f"V-g and V-f data written to {document['out']}")
         return 0
     density = args.density if args.density is not None else isa(args.altitude).density
     sweep = stability_sweep(aeroelastic_matrices(model, args.component), speeds, density)
@@ -274,6 +276,8 @@ def _run_flutter(args: argparse.Namespace) -> int:
         if label == "flutter" and value is not None:
             text += f" at {sweep.flutter_frequency_hz:.2f} Hz"
         print(f"  {label:<11} {text}")
+    if document["out"]:
+        print(f"V-g and V-f data written to {document['out']}")
     return 0
 
 
