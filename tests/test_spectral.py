@@ -1,5 +1,7 @@
 """Continuous turbulence: response PSD, Ā and N₀ against direct integrals, with delays."""
 
+import itertools
+
 import numpy as np
 import pytest
 from scipy.integrate import quad
@@ -66,16 +68,17 @@ def test_twinjet_closed_loop_turbulence_response_is_resolved_by_the_grid():
     assert 0.01 < fine.N0[0] < 10.0
 
 
-def test_default_grid_resolves_a_lightly_damped_resonance():
-    # A 50 Hz mode at ζ = 0.02 % (the twin-jet has such modes) beside a slow one; the rate
-    # output is dominated by the resonance, 0.13 rad/s wide. Reference: adaptive quadrature
-    # with the resonance as a break point.
+@pytest.mark.parametrize("zeta", [2e-4, 1e-6])
+def test_default_grid_resolves_a_lightly_damped_resonance(zeta):
+    # A 50 Hz mode at ζ = 0.02 % (the twin-jet has such modes) or 1e-4 % beside a slow one;
+    # the rate output is dominated by the resonance, 0.13 rad/s wide at 2e-4. Reference:
+    # adaptive quadrature with break points at the resonance, ±1 … ±1e4 half-widths.
     from flexloads.spectral import frequency_grid
 
     blocks = []
-    for f, zeta in ((0.5, 0.3), (50.0, 2e-4)):
+    for f, z in ((0.5, 0.3), (50.0, zeta)):
         w = 2 * np.pi * f
-        blocks.append(np.array([[0.0, 1.0], [-(w**2), -2 * zeta * w]]))
+        blocks.append(np.array([[0.0, 1.0], [-(w**2), -2 * z * w]]))
     A = np.block([[blocks[0], np.zeros((2, 2))], [np.zeros((2, 2)), blocks[1]]])
     E = np.array([[0.0], [1.0], [0.0], [3e3]])
     C = np.array([[0.0, 1.0, 0.0, 1.0]])
@@ -85,20 +88,22 @@ def test_default_grid_resolves_a_lightly_damped_resonance():
         return abs(H[0]) ** 2 * _gust_psd(w) * w**power
 
     w50 = 2 * np.pi * 50.0
-    pieces = ((1e-3, w50 - 1), (w50 - 1, w50 + 1), (w50 + 1, 2000.0))
+    half = zeta * w50
+    breaks = [w50 + k * half for k in (-1e4, -1e3, -100, -10, -1, 0, 1, 10, 100, 1e3, 1e4)]
+    points = sorted({1e-3, 2000.0, *(p for p in breaks if 1e-3 < p < 2000.0)})
     moments = [sum(quad(integrand, a, b, args=(p,), limit=500, epsabs=0, epsrel=1e-10)[0]
-                   for a, b in pieces) for p in (0, 2)]  # fmt: skip
+                   for a, b in itertools.pairwise(points)) for p in (0, 2)]  # fmt: skip
     A_bar, N0 = np.sqrt(moments[0]), np.sqrt(moments[1] / moments[0]) / (2 * np.pi)
     default = turbulence_response(A, E, C, np.zeros(1), V)
     assert default.A_bar[0] == pytest.approx(A_bar, rel=1e-3)  # measured 6e-4
     assert default.N0[0] == pytest.approx(N0, rel=1e-5)
     assert default.N0_tail_share[0] < 0.05  # nothing left at the grid's end
-    # What the grid is for: a plain log grid of as many points misses a quarter of Ā.
+    # What the grid is for: a plain log grid of as many points misses a quarter of Ā or more.
     plain = turbulence_response(
         A, E, C, np.zeros(1), V, omega=np.logspace(-3, np.log10(2000), 4000)
     )
     assert plain.A_bar[0] < 0.8 * A_bar
-    assert len(frequency_grid(A)) < 4000 + 2 * 161 + 1
+    assert len(frequency_grid(A)) < 4000 + 4 * 161
 
 
 def test_modal_frequency_response_equals_one_solve_per_frequency():

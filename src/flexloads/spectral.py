@@ -196,8 +196,9 @@ def frequency_grid(
 
     A log grid alone under-resolves lightly damped structural modes (a 50 Hz mode at 1 %
     damping is 6 rad/s wide, at 0.02 % only 0.13: a log grid of 4000 points spaces 1.1 rad/s
-    there); each oscillatory root σ ± iω_d adds `per_mode` points ω_d + |σ| sinh(u), u
-    evenly over ±7, fine at the peak and reaching ±550|σ| into the tails.
+    there); each oscillatory root σ ± iω_d adds points ω_d + |σ| sinh(u), u evenly spaced
+    (`per_mode` over ±7, ±550|σ|, and as many more as it takes to reach the log grid's own
+    spacing: a mode at ζ = 1e-8 gets about twice as many).
 
     Parameters
     ----------
@@ -216,11 +217,15 @@ def frequency_grid(
         Sorted, unique frequencies (rad/s).
     """
     grid = [np.logspace(np.log10(low), np.log10(high), points)]
+    log_step = np.log(high / low) / (points - 1)  # relative spacing of the log grid
     for root in np.linalg.eigvals(A):
         if root.imag > 0 and low < root.imag < high:
-            # Fine at the peak, coarser into the tails: ω_d + σ sinh(u), u over ±7 (±550 σ).
-            sigma = max(abs(root.real), 1e-6 * root.imag)
-            grid.append(root.imag + sigma * np.sinh(np.linspace(-7.0, 7.0, per_mode)))
+            # Fine at the peak, coarser into the tails: ω_d + σ sinh(u), out to where the log
+            # grid's own spacing takes over (u ≥ 7, ±550 σ), at the density of per_mode/14.
+            sigma = max(abs(root.real), 1e-12 * root.imag)
+            reach = max(7.0, float(np.arcsinh(log_step * root.imag / sigma)))
+            count = int(np.ceil(per_mode * reach / 7.0)) | 1
+            grid.append(root.imag + sigma * np.sinh(np.linspace(-reach, reach, count)))
     grid[0][[0, -1]] = low, high  # logspace's ends are off by an ulp
     w = np.concatenate(grid)
     return np.unique(w[(w >= low) & (w <= high)])
