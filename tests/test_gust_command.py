@@ -19,6 +19,7 @@ def test_gust_command_writes_time_histories_and_reports_peaks(tmp_path, capsys):
     assert float(data.time[-1]) == pytest.approx(3.0)
     # The symmetric gust gives no lateral response (I_xy = 0): NOTES.md, Sec. IV.C.
     assert document["peaks"]["roll"] < 1e-9 and document["peaks"]["aileron"] < 1e-9
+    assert document["stable"] is True  # the paper's LQR closes a stable loop
     assert document["peaks"]["pitch"] == pytest.approx(float(np.abs(data.pitch).max()))
     # The paper's gust: 5 m/s over 4 s at 250 m/s, a gradient of 500 m.
     assert "gradient 500 m" in document["gust"]
@@ -72,9 +73,22 @@ def test_linear_model_exports(tmp_path):
     save_linear_model(linear, str(tmp_path / "twinjet.npz"))
     saved = np.load(tmp_path / "twinjet.npz")
     np.testing.assert_array_equal(saved["A"], linear.A)
+    for name in ("B", "E", "E_lateral", "x0", "u0", "drift"):
+        np.testing.assert_array_equal(saved[name], getattr(linear, name))
     system = to_statespace(linear)
     assert isinstance(system, control.StateSpace)
     assert system.ninputs == 4 + 2 * linear.E.shape[1] and system.nstates == 76
+    # The same system: python-control's poles are A's eigenvalues.
+    np.testing.assert_allclose(np.sort_complex(system.poles()),
+                               np.sort_complex(np.linalg.eigvals(linear.A)), atol=1e-6)  # fmt: skip
+    # The reduced model exports too (the paper's 24 DOF).
+    from flexloads.dynamics.linearize import reduce_linear_model
+    from flexloads.modes import reduce_model, solve_modes
+
+    result = trim(model, TrimCondition(250.0, 7620.0))
+    basis = reduce_model(model.structure, solve_modes(model.structure, count=18), 18).basis
+    reduced = to_statespace(reduce_linear_model(model, result, linear, basis), gust_columns=False)
+    assert reduced.nstates == 48 and reduced.ninputs == 4
 
 
 def test_papers_procedure_runs_and_differs_from_direct_under_control(capsys):

@@ -156,6 +156,10 @@ def test_peaks_and_control_rates_of_a_known_history(twinjet_case):
     assert not report["elevator"]["exceeded"]
     faster = data.assign(elevator=("time", amplitude * np.sin(3 * omega * times)))
     assert control_limit_report(model.aircraft, faster)["elevator"]["exceeded"]
+    # The limit is on the surface's whole deflection: 23° of trim plus 3° is past 25°.
+    trimmed = control_limit_report(model.aircraft, data, {"elevator": 23.0})["elevator"]
+    assert trimmed["total_peak_deg"] == pytest.approx(26.0, rel=1e-6) and trimmed["exceeded"]
+    assert report["elevator"]["total_peak_deg"] == pytest.approx(amplitude, rel=1e-6)
 
 
 def test_turbulence_command_reports_a_bar_and_design_increments(tmp_path, capsys):

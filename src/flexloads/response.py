@@ -160,37 +160,44 @@ def peak_responses(dataset: xr.Dataset) -> dict[str, Any]:
     return {"peaks": peaks, "tips": tips}
 
 
-def control_limit_report(aircraft: Aircraft, dataset: xr.Dataset) -> dict[str, Any]:
-    """First-order control deflections and rates of a gust case against the limits.
-
-    The trim's own deflection is not added: these are the perturbations the controller
-    asks for.
+def control_limit_report(
+    aircraft: Aircraft, dataset: xr.Dataset, trim_deflections: dict[str, float] | None = None
+) -> dict[str, Any]:
+    """Control deflections and rates of a gust case against the surfaces' limits.
 
     Parameters
     ----------
     aircraft : Aircraft
         The model (each control's ``limit_deg`` and ``rate_limit_deg_s``).
     dataset : xarray.Dataset
-        A `fly_gust` result.
+        A `fly_gust` result: the deflections the controller asks for, about the trim.
+    trim_deflections : dict of str to float, optional
+        The trim's own deflections (deg) by control name (`TrimResult.values`); the limit
+        applies to trim plus perturbation. Default zero.
 
     Returns
     -------
     dict
-        Per control: ``peak_deg``, ``limit_deg``, ``peak_rate_deg_s``,
+        Per control: ``peak_deg`` (of the perturbation), ``total_peak_deg`` (trim plus
+        perturbation, the one the limit applies to), ``limit_deg``, ``peak_rate_deg_s``,
         ``rate_limit_deg_s`` and ``exceeded``.
     """
     times = dataset.time.values
+    trim_deflections = trim_deflections or {}
     out = {}
     for control in aircraft.controls:
         deflection = dataset[control.name].values
+        total = float(trim_deflections.get(control.name, 0.0)) + deflection
         rate = np.abs(np.gradient(deflection, times)) if len(times) > 1 else np.zeros(1)
         peak, peak_rate = float(np.abs(deflection).max()), float(rate.max())
+        total_peak = float(np.abs(total).max())
         out[control.name] = {
             "peak_deg": peak,
+            "total_peak_deg": total_peak,
             "limit_deg": control.limit_deg,
             "peak_rate_deg_s": peak_rate,
             "rate_limit_deg_s": control.rate_limit_deg_s,
-            "exceeded": peak > control.limit_deg or peak_rate > control.rate_limit_deg_s,
+            "exceeded": total_peak > control.limit_deg or peak_rate > control.rate_limit_deg_s,
         }
     return out
 

@@ -21,6 +21,7 @@ from flexloads.cli.common import (
 )
 from flexloads.dynamics.eom import FlightModel
 from flexloads.dynamics.linearize import LinearModel, linearize
+from flexloads.dynamics.stability import neutral_roots
 from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import (
     OneMinusCosineGust,
@@ -150,16 +151,24 @@ def _run_gust(args: argparse.Namespace) -> int:
     dataset = fly_gust(model, result, linear, gust, times, method=args.method, gain=gain,
                        attrs=attrs)  # fmt: skip
     summary = peak_responses(dataset)
-    limits = control_limit_report(model.aircraft, dataset)
+    limits = control_limit_report(model.aircraft, dataset, result.values)
+    closed = linear.A if gain is None else linear.A - linear.B @ gain
+    roots = np.linalg.eigvals(closed)
+    growing = roots[~neutral_roots(roots) & (roots.real > 0)]
     written = None
     if args.out:
         written = str(write_netcdf(dataset, Path(args.out) / "gust_response.nc"))
     if args.json:
         document = {"gust": description, "method": args.method, **summary,
-                    "control_limits": limits, "out": written}  # fmt: skip
+                    "control_limits": limits, "stable": not growing.size,
+                    "out": written}  # fmt: skip
         print(json.dumps(document, indent=2))
         return 0
     print(f"{description}; {args.method} method, {dataset.attrs['control']}")
+    if growing.size:
+        worst = growing[np.argmax(growing.real)]
+        print(f"WARNING: the linear system is unstable (root {worst.real:+.4g} ± "
+              f"{abs(worst.imag):.4g}i 1/s): the response grows without bound")  # fmt: skip
     print("peak responses about the trim (absolute):")
     for name, value in summary["peaks"].items():
         unit = dataset[name].attrs["units"]
@@ -169,7 +178,8 @@ def _run_gust(args: argparse.Namespace) -> int:
         print(f"{name:>16} {tip['deflection_m']:>19.5f} {tip['twist_deg']:>16.5f}")
     for name, entry in limits.items():
         flag = "  EXCEEDED" if entry["exceeded"] else ""
-        deflection = f"peak {entry['peak_deg']:.3f} deg of ±{entry['limit_deg']:g}"
+        deflection = (f"peak {entry['peak_deg']:.3f} deg, with the trim "
+                      f"{entry['total_peak_deg']:.3f} of ±{entry['limit_deg']:g}")  # fmt: skip
         rate = f"rate {entry['peak_rate_deg_s']:.3f} deg/s of ±{entry['rate_limit_deg_s']:g}"
         print(f"  {name:<9} {deflection}, {rate}{flag}")
     if written:

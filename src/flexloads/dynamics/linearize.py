@@ -380,13 +380,13 @@ def save_linear_model(linear: LinearModel, path: str) -> None:
               x0=linear.x0, u0=linear.u0, drift=linear.drift)  # fmt: skip
 
 
-def to_statespace(linear: LinearModel, gust_columns: bool = True):
+def to_statespace(linear: LinearModel | ReducedLinearModel, gust_columns: bool = True):
     """The model as a python-control ``StateSpace`` with outputs the full state.
 
     Parameters
     ----------
-    linear : LinearModel
-        The linear model.
+    linear : LinearModel or ReducedLinearModel
+        The full-order or the reduced linear model.
     gust_columns : bool, optional
         Append the per-strip gust inputs after the four controls.
 
@@ -399,5 +399,5 @@ def to_statespace(linear: LinearModel, gust_columns: bool = True):
     import control  # optional: only this export needs it
 
     inputs = np.hstack([linear.B, linear.E, linear.E_lateral]) if gust_columns else linear.B
-    n = linear.state_size
+    n = linear.A.shape[0]
     return control.ss(linear.A, inputs, np.eye(n), np.zeros((n, inputs.shape[1])))
