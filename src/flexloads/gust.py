@@ -236,3 +236,22 @@ def von_karman_psd(
     """
     x = (1.339 * scale * np.asarray(frequency, dtype=float)) ** 2
     return sigma**2 * scale / np.pi * (1.0 + 8.0 / 3.0 * x) / (1.0 + x) ** (11.0 / 6.0)
+
+
+def strip_delays(strip_x: NDArray[np.float64], airspeed: float) -> NDArray[np.float64]:
+    """Time for a frozen gust to travel from the foremost strip to each strip (s).
+
+    Parameters
+    ----------
+    strip_x : ndarray, shape (n,)
+        Inertial x of the strips, along the flight path (m).
+    airspeed : float
+        Airspeed (m/s).
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        τ_k ≥ 0 (s).
+    """
+    x = np.asarray(strip_x, dtype=float)
+    return (x.max() - x) / airspeed

@@ -18,7 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from flexloads.gust import VON_KARMAN_SCALE, von_karman_psd
+from flexloads.gust import VON_KARMAN_SCALE, strip_delays, von_karman_psd
+
+__all__ = ["TurbulenceResponse", "frequency_grid", "frequency_response", "strip_delays",
+           "turbulence_response"]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -45,25 +48,6 @@ class TurbulenceResponse:
     A_bar: NDArray[np.float64]
     N0: NDArray[np.float64]
     N0_tail_share: NDArray[np.float64]
-
-
-def strip_delays(strip_x: NDArray[np.float64], airspeed: float) -> NDArray[np.float64]:
-    """Time for a frozen gust to travel from the foremost strip to each strip (s).
-
-    Parameters
-    ----------
-    strip_x : ndarray, shape (n,)
-        Inertial x of the strips, along the flight path (m).
-    airspeed : float
-        Airspeed (m/s).
-
-    Returns
-    -------
-    ndarray, shape (n,)
-        τ_k ≥ 0 (s).
-    """
-    x = np.asarray(strip_x, dtype=float)
-    return (x.max() - x) / airspeed
 
 
 def turbulence_response(

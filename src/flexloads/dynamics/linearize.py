@@ -22,6 +22,7 @@ from flexloads.dynamics.eom import FlightModel, rhs
 from flexloads.dynamics.kinematics import rotation_to_body
 from flexloads.dynamics.trim import TrimResult
 from flexloads.files import write_npz
+from flexloads.gust import strip_delays
 
 # Eq. (18) weights of the paper (NOTES.md).
 PAPER_Q_RIGID = 250.0
@@ -188,8 +189,7 @@ def strip_delays_along_path(model: FlightModel, trim: TrimResult) -> NDArray[np.
     path = C.T @ trim.V[0:3]
     speed = float(np.linalg.norm(path))
     inertial = (model.strips.position + model.strips.Phi @ trim.q) @ C
-    along = inertial @ (path / speed)
-    return (along.max() - along) / speed
+    return strip_delays(inertial @ (path / speed), speed)
 
 
 def lqr_gain(
