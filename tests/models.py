@@ -280,3 +280,21 @@ def two_surface_aircraft(stiffness=1e14):
             {"component": "left_tail", "stations": [0.0, 2.0], "dcl": 1.8}]}],
     }  # fmt: skip
     return parse_model(data), wing, tail
+
+
+def bundled_document(name):
+    """The parsed TOML of a bundled model (a dictionary for `parse_model`), a fresh copy."""
+    from flexloads.model.loading import read_toml, resolve_model_path
+
+    return read_toml(resolve_model_path(name))
+
+
+def with_damping(document, kind="none", **settings):
+    """A copy of a model dictionary with its ``[damping]`` table replaced."""
+    return mutated(document, lambda d: d.__setitem__("damping", {"kind": kind, **settings}))
+
+
+def undamped(name):
+    """A bundled model parsed with ``[damping] kind = "none"``: for checks of the undamped
+    structure (frequencies as neutral roots, energy conservation)."""
+    return parse_model(with_damping(bundled_document(name)), f"{name} (undamped)")

@@ -321,6 +321,32 @@ def _label(split: dict[tuple[str, str], float]) -> tuple[str, str]:
     return group, deformation
 
 
+def clamped_coordinates(structure: Structure, clamped: str) -> NDArray[np.int_]:
+    """Indices into s of a component's coordinates and its descendants'.
+
+    Parameters
+    ----------
+    structure : Structure
+        The structural model.
+    clamped : str
+        Component clamped at its root.
+
+    Returns
+    -------
+    ndarray of int, shape (m,)
+        Sorted 0-based indices of the coordinates that move when it is clamped.
+    """
+    names = descendants(structure.aircraft, clamped)
+    idx: list[int] = []
+    for b in structure.beams:
+        if b.name in names:
+            d = b.dofs
+            for dof in (d.bending, d.lateral, d.torsion):
+                if dof is not None:
+                    idx.extend(range(dof.start, dof.stop))
+    return np.array(sorted(idx), dtype=int)
+
+
 def solve_modes(
     structure: Structure,
     *,
@@ -355,15 +381,7 @@ def solve_modes(
         keep = np.arange(ndof)
         n_rigid = 6
     else:
-        names = descendants(structure.aircraft, clamped)
-        idx = []
-        for b in structure.beams:
-            if b.name in names:
-                d = b.dofs
-                for dof in (d.bending, d.lateral, d.torsion):
-                    if dof is not None:
-                        idx.extend(range(6 + dof.start, 6 + dof.stop))
-        keep = np.array(sorted(idx))
+        keep = 6 + clamped_coordinates(structure, clamped)
         n_rigid = 0
     P = mirror_operator(structure, reflection)
     if P is not None and clamped is not None:
@@ -431,13 +449,20 @@ def reduce_model(structure: Structure, modes: Modes, count: int) -> ReducedModel
         T = np.zeros((D.shape[0], 6 + count))
         T[:6, :6] = np.eye(6)
         T[6:, 6:] = D[6:]
+        C = T.T @ structure.C @ T
     else:
         T = D
+        # A clamped component's shape functions have their own modal damping.
+        idx = clamped_coordinates(structure, modes.clamped) if modes.clamped else None
+        if idx is None:
+            C = T.T @ structure.C @ T
+        else:
+            C = T[6 + idx].T @ structure.held_damping(idx) @ T[6 + idx]
     return ReducedModel(
         basis=T,
         M=T.T @ structure.M0 @ T,
         K=T.T @ structure.K @ T,
-        C=T.T @ structure.C @ T,
+        C=C,
         frequencies_hz=modes.frequencies_hz[modes.n_rigid : modes.n_rigid + count],
         labels=modes.labels[modes.n_rigid : modes.n_rigid + count],
         n_rigid=modes.n_rigid,

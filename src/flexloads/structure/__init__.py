@@ -9,7 +9,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from flexloads.model.schema import Aircraft
 from flexloads.structure.beams import Beam, discretize
-from flexloads.structure.damping import damping_matrix
+from flexloads.structure.damping import damping_matrix, held_damping_matrix
 from flexloads.structure.inertia import Nodes, build_nodes, mass_matrix
 from flexloads.structure.stiffness import stiffness_matrix
 
@@ -50,7 +50,8 @@ class Structure:
     K : ndarray, shape (6 + n, 6 + n)
         Stiffness matrix (Eq. (11)); rigid rows and columns are zero.
     C : ndarray, shape (6 + n, 6 + n)
-        Damping matrix; rigid rows and columns are zero.
+        Damping matrix of the free aircraft; rigid rows and columns are zero (see
+        `held_damping` for a clamped component).
     """
 
     aircraft: Aircraft
@@ -96,6 +97,25 @@ class Structure:
             if b.name == name:
                 return b
         raise KeyError(name)
+
+    def held_damping(self, coordinates: ArrayLike) -> NDArray[np.float64]:
+        """Damping of some elastic coordinates with the rigid body and the others held.
+
+        `C` is the free aircraft's; a component clamped at its root (or the restrained
+        aircraft) has shape functions of its own, and ``modal`` damping gives each of
+        them the model's ratio (`flexloads.structure.damping.held_damping_matrix`).
+
+        Parameters
+        ----------
+        coordinates : array_like of int, shape (m,)
+            Indices into s (0-based) of the coordinates that move.
+
+        Returns
+        -------
+        ndarray, shape (m, m)
+            Damping over those coordinates (N·s/m per unit s).
+        """
+        return held_damping_matrix(self.K, self.M0, self.aircraft.damping, coordinates)
 
     def mass_matrix(self, q: ArrayLike | None = None) -> NDArray[np.float64]:
         """M(q) (Eq. (1)); q = 0 gives `M0`.
