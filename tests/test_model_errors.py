@@ -644,6 +644,20 @@ def test_component_name_with_a_line_break_still_gives_one_line(
     _assert_one_error_line(capsys.readouterr().err, path, fragments)
 
 
+@pytest.mark.parametrize("opening", ["{b = ", "["])
+def test_deeply_nested_file_gives_one_error_line_and_exit_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], opening: str
+) -> None:
+    # tomllib recurses once per level: 3 000 levels exhaust the interpreter's stack.
+    closing = {"{b = ": "}", "[": "]"}[opening]
+    path = tmp_path / "deep.toml"
+    path.write_text(f'name = "x"\na = {opening * 3000}1{closing * 3000}\n', encoding="utf-8")
+    assert main(["mass", str(path)]) == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    _assert_one_error_line(err, path, ("nested too deeply",))
+
+
 # --------------------------------------------------------------------------------------
 # 2. The valid model round-trips through the writer, loads, and runs.
 # --------------------------------------------------------------------------------------

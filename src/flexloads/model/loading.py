@@ -95,7 +95,7 @@ def read_toml(path: str | Path, source: str | None = None) -> dict[str, Any]:
     Raises
     ------
     ModelError
-        For a missing or unreadable file or bad TOML.
+        For a missing or unreadable file, bad TOML, or nesting too deep to parse.
     """
     source = str(path) if source is None else source
     try:
@@ -106,6 +106,8 @@ def read_toml(path: str | Path, source: str | None = None) -> dict[str, Any]:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ModelError(source, "", f"not valid TOML: {exc}") from None
+    except RecursionError:  # tomllib parses nested tables and arrays recursively
+        raise ModelError(source, "", "tables or arrays nested too deeply to read") from None
 
 
 def validate_document(schema: type[T], data: dict[str, Any], source: str) -> T:
