@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from flexloads.dynamics.eom import FlightModel
 from flexloads.dynamics.linearize import LinearModel, strip_delays_along_path, strip_gust_inputs
-from flexloads.dynamics.stability import neutral_roots
+from flexloads.dynamics.stability import root_scale, undamped_roots, unstable_roots
 from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import VON_KARMAN_SCALE, OneMinusCosineGust
 from flexloads.model.schema import Aircraft
@@ -244,8 +244,9 @@ def turbulence_dataset(
     ------
     UnstableCaseError
         If the (open or closed loop) system has a root with a positive or zero real part
-        (unstable or undamped). Neutral roots, |λ| < 1e-6 max|λ| (position, heading), are
-        allowed: they do not enter the outputs.
+        (unstable or undamped, `flexloads.dynamics.stability.unstable_roots` and
+        `undamped_roots`). Zero roots (`neutral_roots`: position, heading) are allowed:
+        they do not enter the outputs.
 
     Returns
     -------
@@ -263,13 +264,14 @@ def turbulence_dataset(
     roots = np.linalg.eigvals(closed)
     # Neutral roots (position, heading: |λ| ≈ 0, as in the stability sweeps) do not enter
     # the outputs; every other root must be damped, or its spectrum is unbounded.
-    neutral = neutral_roots(roots)
-    undamped = roots[~neutral & (roots.real > -1e-10 * np.abs(roots))]
+    scale = root_scale(roots)
+    unstable = unstable_roots(roots, scale)
+    undamped = roots[unstable | undamped_roots(roots, scale)]
     if undamped.size:
         worst = undamped[np.argmax(undamped.real)]
         loop = "open" if gain is None else "closed"
         root = f"{worst.real:+.4g} ± {abs(worst.imag):.4g}i 1/s"
-        state = "unstable" if worst.real > 1e-10 * abs(worst) else "undamped"
+        state = "unstable" if unstable.any() else "undamped"
         raise UnstableCaseError(f"the {loop} loop is {state}: root {root}")
     airspeed = float(np.linalg.norm(trim.V[:3]))
     delays = strip_delays_along_path(model, trim)

@@ -6,13 +6,14 @@ M ẍ + (C − ρ V D) ẋ + (K − ½ρV² A) x = 0, A and D the aerodynamic st
 per unit dynamic pressure and per unit ρV (complex step of the strip forces in q and s).
 Its eigenvalues λ = σ ± iω over an airspeed sweep give the damping g = 2σ/|ω| and the
 frequency; modes are followed from speed to speed by their shapes (MAC). Flutter is where
-an oscillatory root crosses into the right half-plane, divergence where a real root does;
+an oscillatory root becomes unstable, divergence where a real root does, by the one
+criterion of `flexloads.dynamics.stability.unstable_roots` (real part above round-off);
 both are refined by bisection on the eigenvalues themselves.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg
@@ -22,6 +23,14 @@ from scipy.optimize import brentq, linear_sum_assignment
 from flexloads.aero.static import aerodynamic_stiffness, component_coordinates
 from flexloads.derivatives import complex_step_jacobian
 from flexloads.dynamics.eom import FlightModel, generalized_forces
+from flexloads.dynamics.stability import (
+    ROUNDOFF_TOLERANCE,
+    damping_ratio,
+    flutter_g,
+    real_roots,
+    root_scale,
+    undamped_roots,
+)
 
 
 def aerodynamic_damping(
@@ -132,15 +141,18 @@ class StabilitySweep:
     eigenvalues : ndarray, shape (k, 2m)
         Eigenvalues at each airspeed (1/s), columns tracked mode by mode.
     damping : ndarray, shape (k, 2m)
-        g = 2σ/|ω| (inf for real roots of positive σ, −inf for negative).
+        g = 2σ/|ω| (`flexloads.dynamics.stability.flutter_g`: NaN for real roots).
     frequency_hz : ndarray, shape (k, 2m)
         |ω| / 2π.
     flutter_speed : float or None
-        Lowest airspeed where an oscillatory root crosses σ = 0 (m/s).
+        Lowest airspeed where an oscillatory root becomes unstable (m/s).
     flutter_frequency_hz : float or None
         Its frequency (Hz).
     divergence_speed : float or None
-        Lowest airspeed where a real root crosses zero (m/s).
+        Lowest airspeed where a real root becomes unstable (m/s).
+    undamped_at : ndarray of float, shape (u,)
+        Airspeeds of the sweep with an undamped root (neutral within round-off: a mode with
+        neither structural nor aerodynamic damping), which is not flutter (m/s).
     """
 
     airspeed: NDArray[np.float64]
@@ -150,25 +162,54 @@ class StabilitySweep:
     flutter_speed: float | None
     flutter_frequency_hz: float | None
     divergence_speed: float | None
+    undamped_at: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def damping_ratio(self) -> NDArray[np.float64]:
+        """ζ = −σ/|λ| of every tracked root (±1 real roots, NaN zero ones), shape (k, 2m)."""
+        return damping_ratio(self.eigenvalues)
 
 
 def _critical_root(matrices, speed, density, oscillatory):
-    # The least stable root among the oscillatory ones, or among the real ones; None if none.
+    # The least stable root among the oscillatory ones, or among the real ones, and the
+    # scale of the roots; None if there is no such root.
     lam = np.linalg.eigvals(matrices.state_matrix(speed, density))
-    is_oscillatory = np.abs(lam.imag) > 1e-9 * np.abs(lam).max()
-    candidates = lam[is_oscillatory == oscillatory]
-    return candidates[np.argmax(candidates.real)] if len(candidates) else None
+    scale = root_scale(lam)
+    candidates = lam[~real_roots(lam, scale) == oscillatory]
+    return (candidates[np.argmax(candidates.real)] if len(candidates) else None), scale
 
 
-def _largest_growth(matrices, speed, density, oscillatory):
-    root = _critical_root(matrices, speed, density, oscillatory)
-    return -np.inf if root is None else root.real
+def _growth(matrices, speed, density, oscillatory):
+    # Positive exactly where `unstable_roots` holds for one of the roots: the real part
+    # above the round-off tolerance. An undamped mode (σ = ±1e-13 of round-off) stays
+    # negative, a mode going unstable crosses zero within 1e-10 max|λ| of σ = 0.
+    root, scale = _critical_root(matrices, speed, density, oscillatory)
+    return -np.inf if root is None else root.real - ROUNDOFF_TOLERANCE * scale
+
+
+def _zero_crossing(matrices, onset, low, density, oscillatory):
+    # At `onset` the critical root has σ = tolerance·scale, above every undamped root's
+    # round-off, so it is the argmax there and a little faster: one secant step on it
+    # takes the speed back to its own σ = 0, the flutter (divergence) speed, which the
+    # tolerance (1e-10 max|λ|) would otherwise bias by tolerance·scale / (dσ/dV).
+    # Returns the speed and the critical root at the onset (its frequency: at σ = 0 an
+    # undamped root may be the argmax).
+    step = 1e-7 * onset
+    root = _critical_root(matrices, onset, density, oscillatory)[0]
+    sigma_1 = _critical_root(matrices, onset + step, density, oscillatory)[0].real
+    if not sigma_1 > root.real:
+        return float(onset), root
+    crossing = onset - root.real * step / (sigma_1 - root.real)
+    return (float(crossing) if low <= crossing <= onset else float(onset)), root
 
 
 def stability_sweep(
     matrices: AeroelasticMatrices, airspeeds: NDArray[np.float64], density: float
 ) -> StabilitySweep:
     """Eigenvalues over an airspeed sweep, with flutter and divergence speeds.
+
+    Flutter and divergence are where a root first becomes unstable by the one criterion of
+    `flexloads.dynamics.stability.unstable_roots`: an undamped mode is never flutter.
 
     Parameters
     ----------
@@ -199,26 +240,24 @@ def stability_sweep(
         tracked.append(lam)
         previous = X
     eigenvalues = np.array(tracked)
-    sigma, omega = eigenvalues.real, np.abs(eigenvalues.imag)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        damping = np.where(omega > 0, 2 * sigma / omega, np.sign(sigma) * np.inf)
+    omega = np.abs(eigenvalues.imag)
+    undamped = [V for V, lam in zip(speeds, eigenvalues, strict=True) if undamped_roots(lam).any()]
 
     def first_crossing(oscillatory):
-        growth = [_largest_growth(matrices, V, density, oscillatory) for V in speeds]
+        growth = [_growth(matrices, V, density, oscillatory) for V in speeds]
         for i in range(1, len(speeds)):
-            if growth[i - 1] < 0 <= growth[i]:
-                return brentq(lambda V: _largest_growth(matrices, V, density, oscillatory),
-                              speeds[i - 1], speeds[i], xtol=1e-10 * speeds[i])  # fmt: skip
-        return None
+            if growth[i - 1] <= 0 < growth[i]:
+                onset = brentq(lambda V: _growth(matrices, V, density, oscillatory),
+                               speeds[i - 1], speeds[i], xtol=1e-10 * speeds[i])  # fmt: skip
+                return _zero_crossing(matrices, onset, speeds[i - 1], density, oscillatory)
+        return None, None
 
-    flutter = first_crossing(True)
-    divergence = first_crossing(False)
-    frequency = None
-    if flutter is not None:
-        root = _critical_root(matrices, flutter, density, oscillatory=True)
-        frequency = float(abs(root.imag) / (2 * np.pi))
+    flutter, root = first_crossing(True)
+    divergence, _ = first_crossing(False)
+    frequency = None if root is None else float(abs(root.imag) / (2 * np.pi))
     return StabilitySweep(
-        airspeed=speeds, eigenvalues=eigenvalues, damping=damping,
+        airspeed=speeds, eigenvalues=eigenvalues, damping=flutter_g(eigenvalues),
         frequency_hz=omega / (2 * np.pi), flutter_speed=flutter,
         flutter_frequency_hz=frequency, divergence_speed=divergence,
+        undamped_at=np.array(undamped, dtype=float),
     )  # fmt: skip

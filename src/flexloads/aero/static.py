@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 
 from flexloads.derivatives import complex_step_jacobian
 from flexloads.dynamics.eom import FlightModel, generalized_forces
+from flexloads.dynamics.stability import real_roots, root_scale, unstable_roots
 from flexloads.structure.geometry import descendants
 
 
@@ -134,8 +135,10 @@ def divergence(model: FlightModel, density: float, component: str | None = None)
     A = aerodynamic_stiffness(model, component)
     # A x = ν K x with ν = 1/μ: K is positive definite, A may be anything.
     nu, X = scipy.linalg.eig(A, K)
-    real = np.abs(nu.imag) <= 1e-9 * np.abs(nu).max(initial=1e-300)
-    candidates = np.where(real & (nu.real > 0), nu.real, 0.0)
+    # ν is real, and positive, above the round-off of the largest one (the one tolerance of
+    # the stability criteria): a ν of round-off, A x ≈ 0, is no divergence at a huge speed.
+    scale = root_scale(nu, floor=0.0)
+    candidates = np.where(real_roots(nu, scale) & unstable_roots(nu, scale), nu.real, 0.0)
     shape = np.zeros(model.n_elastic)
     if not np.any(candidates > 0):
         return Divergence(np.inf, np.inf, density, component, shape)

@@ -12,29 +12,183 @@ from scipy.optimize import linear_sum_assignment
 
 from flexloads.dynamics.eom import FlightModel
 from flexloads.dynamics.linearize import PAPER_Q_RIGID, PAPER_R, linearize, lqr_gain, lqr_weights
-from flexloads.dynamics.trim import TrimCondition, trim
+from flexloads.dynamics.trim import TrimCondition, TrimError, trim
+
+ROUNDOFF_TOLERANCE = 1e-10
+"""Relative size below which a root, or a part of one, is zero within round-off.
+
+Measured: the undamped elastic modes of the restrained twin-jet (no structural damping, no
+strips on the fuselage) come out at |σ| ≤ 6.7e-16 max|λ| over a 5-400 m/s sweep, those of
+a cantilever with strips and the a.c. on the e.a at ≤ 1.5e-16 max|λ|; the position and
+heading roots of the free twin-jet exactly 0. The smallest physical values to keep: the
+free twin-jet's spiral, 2.4e-7 max|λ| at 150 m/s (2 400 times above the tolerance), and a
+mode of damping ratio ζ = 1e-6, σ = 1e-6 |λ|, which is resolved above 1e-4 max|λ|
+(above 0.02 Hz for the twin-jet, whose max|λ| is 787 1/s restrained, 1337 1/s free, and
+whose lowest elastic mode is above 1 Hz). The tolerance is 1.5e5 times the round-off
+measured.
+"""
 
 
-def neutral_roots(roots: NDArray[np.complex128]) -> NDArray[np.bool_]:
-    """Which roots are neutral: |λ| < 1e-9 max(|λ|, 1 1/s).
+def root_scale(roots: NDArray[np.complex128], floor: float = 1.0) -> float:
+    """The size the round-off of a set of roots is relative to: max(max|λ|, floor).
+
+    Parameters
+    ----------
+    roots : ndarray, shape (r,)
+        Eigenvalues (1/s, or any unit when `floor` is 0).
+    floor : float, optional
+        Smallest scale (the roots' unit; 1 1/s for eigenvalues of a state matrix, so that a
+        set of roots all near zero is not scaled to its own round-off).
+
+    Returns
+    -------
+    float
+        The scale, positive unless every root and the floor are zero.
+    """
+    return max(float(np.abs(roots).max(initial=0.0)), floor)
+
+
+def neutral_roots(roots: NDArray[np.complex128], scale: float | None = None) -> NDArray[np.bool_]:
+    """Which roots are zero within round-off: |λ| ≤ `ROUNDOFF_TOLERANCE` · scale.
 
     The free aircraft's position and heading appear in no force, so their columns of A are
-    zero and their roots come out exactly 0. The slowest true mode of the twin-jet (the
-    spiral, 2.0e-3 1/s) is 1.5e-6 of its fastest (1337 1/s): a tolerance of 1e-6 would
-    nearly take it for neutral, 1e-9 leaves three decades.
+    zero and their roots come out exactly 0; the slowest true mode of the twin-jet (the
+    spiral) is 2.4e-7 of its fastest.
 
     Parameters
     ----------
     roots : ndarray, shape (r,)
         Eigenvalues (1/s).
+    scale : float, optional
+        Size of the roots (1/s); default `root_scale` (roots).
 
     Returns
     -------
     ndarray of bool, shape (r,)
-        True where neutral.
+        True where zero.
     """
-    size = np.abs(roots)
-    return size < 1e-9 * max(float(size.max(initial=0.0)), 1.0)
+    scale = root_scale(roots) if scale is None else scale
+    return np.abs(roots) <= ROUNDOFF_TOLERANCE * scale
+
+
+def real_roots(roots: NDArray[np.complex128], scale: float | None = None) -> NDArray[np.bool_]:
+    """Which roots are real within round-off: |Im λ| ≤ `ROUNDOFF_TOLERANCE` · scale.
+
+    Parameters
+    ----------
+    roots : ndarray, shape (r,)
+        Eigenvalues (1/s).
+    scale : float, optional
+        Size of the roots; default `root_scale` (roots).
+
+    Returns
+    -------
+    ndarray of bool, shape (r,)
+        True where real (zero roots included).
+    """
+    scale = root_scale(roots) if scale is None else scale
+    return np.abs(np.imag(roots)) <= ROUNDOFF_TOLERANCE * scale
+
+
+def unstable_roots(roots: NDArray[np.complex128], scale: float | None = None) -> NDArray[np.bool_]:
+    """The one instability criterion: Re λ > `ROUNDOFF_TOLERANCE` · scale.
+
+    A root whose real part is within the tolerance of zero is neutral (undamped, or zero),
+    not unstable: its sign is round-off.
+
+    Parameters
+    ----------
+    roots : ndarray, shape (r,)
+        Eigenvalues (1/s).
+    scale : float, optional
+        Size of the roots (1/s); default `root_scale` (roots).
+
+    Returns
+    -------
+    ndarray of bool, shape (r,)
+        True where the root grows.
+    """
+    scale = root_scale(roots) if scale is None else scale
+    return np.real(roots) > ROUNDOFF_TOLERANCE * scale
+
+
+def undamped_roots(roots: NDArray[np.complex128], scale: float | None = None) -> NDArray[np.bool_]:
+    """Roots neither damped nor unstable, and not zero: |Re λ| ≤ `ROUNDOFF_TOLERANCE` · scale.
+
+    An elastic mode with no structural and no aerodynamic damping (a fuselage mode without
+    strips, or any mode at zero airspeed) is one: neutral, never flutter.
+
+    Parameters
+    ----------
+    roots : ndarray, shape (r,)
+        Eigenvalues (1/s).
+    scale : float, optional
+        Size of the roots (1/s); default `root_scale` (roots).
+
+    Returns
+    -------
+    ndarray of bool, shape (r,)
+        True where undamped.
+    """
+    scale = root_scale(roots) if scale is None else scale
+    neutral = np.abs(np.real(roots)) <= ROUNDOFF_TOLERANCE * scale
+    return neutral & ~neutral_roots(roots, scale)
+
+
+def damping_ratio(roots: NDArray[np.complex128], scale: float | None = None) -> NDArray[np.float64]:
+    """The damping ratio of every root, in one convention: ζ = −Re λ / |λ|.
+
+    ζ > 0 damped, ζ < 0 growing; a real root has ζ = ±1 (+1 a decaying one, −1 a diverging
+    one); a zero root (`neutral_roots`) has NaN; an undamped one 0 to round-off.
+
+    Parameters
+    ----------
+    roots : ndarray, shape (...)
+        Eigenvalues (1/s), any shape: the scale is taken over the last axis.
+    scale : float, optional
+        Size of the roots (1/s); default `root_scale` of each row.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        ζ (-).
+    """
+    lam = np.asarray(roots, dtype=complex)
+    if scale is None:
+        size = np.maximum(np.abs(lam).max(axis=-1, keepdims=True, initial=0.0), 1.0)
+    else:
+        size = scale
+    zero = np.abs(lam) <= ROUNDOFF_TOLERANCE * size
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(zero, np.nan, -lam.real / np.abs(lam))
+
+
+def flutter_g(roots: NDArray[np.complex128], scale: float | None = None) -> NDArray[np.float64]:
+    """V-g damping in the flutter convention: g = 2 Re λ / |Im λ|, positive unstable.
+
+    NaN for the roots that are real within round-off (`real_roots`): g is a property of an
+    oscillation; use `damping_ratio` (±1 there) for those.
+
+    Parameters
+    ----------
+    roots : ndarray, shape (...)
+        Eigenvalues (1/s); the scale is taken over the last axis.
+    scale : float, optional
+        Size of the roots (1/s); default `root_scale` of each row.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        g (-).
+    """
+    lam = np.asarray(roots, dtype=complex)
+    if scale is None:
+        size = np.maximum(np.abs(lam).max(axis=-1, keepdims=True, initial=0.0), 1.0)
+    else:
+        size = scale
+    omega = np.abs(lam.imag)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(omega <= ROUNDOFF_TOLERANCE * size, np.nan, 2 * lam.real / omega)
 
 
 @dataclass(frozen=True)
@@ -44,17 +198,31 @@ class FreeAircraftSweep:
     Attributes
     ----------
     airspeed : ndarray, shape (k,)
-        Airspeeds (m/s).
+        Airspeeds asked for (m/s).
     eigenvalues : ndarray, shape (k, 12 + 2n)
-        Eigenvalues, columns tracked mode by mode (1/s).
+        Eigenvalues, columns tracked mode by mode (1/s); a row of NaN where the aircraft
+        could not be trimmed.
     unstable_from : float or None
-        Lowest airspeed of the sweep at which a root other than the four neutral ones
-        (position and heading) has a positive real part (m/s).
+        Lowest trimmed airspeed of the sweep with an unstable root (`unstable_roots`): one
+        whose real part is above round-off (m/s). Zero and undamped roots are not.
+    failed : tuple of (float, str)
+        The airspeeds that could not be trimmed (m/s), each with the reason: a gap in the
+        sweep.
+    undamped_at : tuple of float
+        Trimmed airspeeds with an undamped root (`undamped_roots`), neutral but not zero
+        (m/s).
     """
 
     airspeed: NDArray[np.float64]
     eigenvalues: NDArray[np.complex128]
     unstable_from: float | None
+    failed: tuple[tuple[float, str], ...] = ()
+    undamped_at: tuple[float, ...] = ()
+
+    @property
+    def trimmed(self) -> NDArray[np.bool_]:
+        """Which airspeeds were trimmed, shape (k,)."""
+        return np.all(np.isfinite(self.eigenvalues), axis=1)
 
     @property
     def frequency_hz(self) -> NDArray[np.float64]:
@@ -63,17 +231,13 @@ class FreeAircraftSweep:
 
     @property
     def g(self) -> NDArray[np.float64]:
-        """V-g data in the flutter convention: g = 2 Re λ / |Im λ|, positive unstable (NaN real)."""
-        omega = np.abs(self.eigenvalues.imag)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            return np.where(omega > 0, 2 * self.eigenvalues.real / omega, np.nan)
+        """V-g data in the flutter convention (`flutter_g`): 2 Re λ / |Im λ|, NaN real roots."""
+        return flutter_g(self.eigenvalues)
 
     @property
     def damping_ratio(self) -> NDArray[np.float64]:
-        """V-g data: ζ = −Re λ / |λ| of every tracked root (NaN for a zero root)."""
-        size = np.abs(self.eigenvalues)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            return np.where(size > 0, -self.eigenvalues.real / size, np.nan)
+        """V-g data (`damping_ratio`): ζ = −Re λ / |λ|, ±1 real roots, NaN zero ones."""
+        return damping_ratio(self.eigenvalues)
 
 
 def free_aircraft_sweep(
@@ -84,14 +248,16 @@ def free_aircraft_sweep(
     lqr_rigid: float = PAPER_Q_RIGID,
     lqr_controls: tuple[float, float, float, float] = PAPER_R,
 ) -> FreeAircraftSweep:
-    """Trim, linearize and solve the eigenvalues at every airspeed.
+    """Trim, linearize and solve the eigenvalues at every airspeed that trims.
 
     Parameters
     ----------
     model : FlightModel
         The flight model.
     airspeeds : ndarray, shape (k,)
-        Increasing airspeeds (m/s); each must be trimmable.
+        Increasing airspeeds (m/s). One that cannot be trimmed (`TrimError`, or a
+        `ValueError` of its `TrimCondition`) leaves a gap: a NaN row and an entry of
+        ``failed``; the modes are followed across it.
     altitude : float
         Altitude (m).
     closed_loop : bool, optional
@@ -104,12 +270,26 @@ def free_aircraft_sweep(
     Returns
     -------
     FreeAircraftSweep
-        Tracked eigenvalues and the lowest unstable airspeed of the sweep.
+        Tracked eigenvalues, the lowest unstable airspeed of the sweep, and the gaps.
+
+    Raises
+    ------
+    flexloads.dynamics.linearize.LQRError
+        With `closed_loop`, where the weights give no gain: a fault of the weights, not of
+        one airspeed.
     """
     speeds = np.asarray(airspeeds, dtype=float)
+    size = 12 + 2 * model.n_elastic
     tracked, previous, unstable = [], None, None
+    failed: list[tuple[float, str]] = []
+    undamped: list[float] = []
     for V in speeds:
-        linear = linearize(model, trim(model, TrimCondition(float(V), altitude)))
+        try:
+            linear = linearize(model, trim(model, TrimCondition(float(V), altitude)))
+        except (TrimError, ValueError) as exc:
+            failed.append((float(V), str(exc)))
+            tracked.append(np.full(size, np.nan + 1j * np.nan))
+            continue
         A = linear.A
         if closed_loop:
             weights = lqr_weights(linear.state_size, lqr_rigid, lqr_controls)
@@ -121,7 +301,12 @@ def free_aircraft_sweep(
             lam, X = lam[order], X[:, order]
         tracked.append(lam)
         previous = X
-        neutral = neutral_roots(lam)
-        if unstable is None and np.any(lam.real[~neutral] > 1e-9 * np.abs(lam).max()):
+        scale = root_scale(lam)
+        if unstable is None and np.any(unstable_roots(lam, scale)):
             unstable = float(V)
-    return FreeAircraftSweep(airspeed=speeds, eigenvalues=np.array(tracked), unstable_from=unstable)
+        if np.any(undamped_roots(lam, scale)):
+            undamped.append(float(V))
+    return FreeAircraftSweep(
+        airspeed=speeds, eigenvalues=np.array(tracked), unstable_from=unstable,
+        failed=tuple(failed), undamped_at=tuple(undamped),
+    )  # fmt: skip
