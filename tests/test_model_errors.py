@@ -542,6 +542,16 @@ BAD_MODELS: list[tuple[str, Callable[[dict[str, Any]], None], tuple[str, ...]]] 
         _set(_top, "shape_functions", {"bending": 0, "torsion": 2}),
         ("shape_functions.bending", "greater than or equal to 1"),
     ),
+    (
+        "more_shape_functions_than_sections_by_default",
+        _set(_top, "shape_functions", {"bending": 2, "torsion": 4}),
+        ("shape_functions.torsion", "4 shape functions on the 3 sections of components[fuselage]"),
+    ),
+    (
+        "more_shape_functions_than_sections_of_one_beam",
+        _set(wing, "shape_functions", {"bending": 5, "torsion": 2}),
+        ("components[wing].shape_functions.bending", "at most one per section"),
+    ),
 ]
 
 
@@ -641,6 +651,22 @@ def test_component_name_with_a_line_break_still_gives_one_line(
     path = write_model(data, tmp_path)
     assert main(["mass", str(path)]) == 2
     fragments = ("components[left wing].length", "greater than or equal")
+    _assert_one_error_line(capsys.readouterr().err, path, fragments)
+
+
+@pytest.mark.parametrize("count", [21, 24, 30])
+def test_twinjet_tail_with_more_shape_functions_than_sections_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], count: int
+) -> None:
+    # Issue 9: 21, 24, >= 30 tail bending functions on 20 sections gave 0 Hz "F-B" modes.
+    from flexloads.model.loading import read_toml, resolve_model_path
+
+    data = read_toml(resolve_model_path("twinjet"))
+    tail = next(c for c in data["components"] if c["name"] == "right_tail")
+    tail["shape_functions"] = {"bending": count, "torsion": 2}
+    path = write_model(data, tmp_path)
+    assert main(["modes", str(path)]) == 2
+    fragments = ("components[right_tail].shape_functions.bending", "20 sections")
     _assert_one_error_line(capsys.readouterr().err, path, fragments)
 
 

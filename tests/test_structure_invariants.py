@@ -4,12 +4,12 @@ the reference axis, mirror symmetry, mass properties, kinetic energy and kinemat
 import numpy as np
 import pytest
 import scipy.linalg
-from models import mutated, toy_aircraft, uniform_beam
+from models import bundled_document, mutated, toy_aircraft, uniform_beam
 
 from flexloads.mass_properties import mass_properties
 from flexloads.model import parse_model
 from flexloads.modes import mirror_operator, node_motion_matrices, reduce_model, solve_modes
-from flexloads.structure import build_structure
+from flexloads.structure import StructureError, build_structure
 from flexloads.structure.geometry import component_axes
 
 
@@ -224,3 +224,24 @@ def test_clamped_component_vibrates_with_its_descendants_only(toy):
     }
     assert moving == {"aft_fuselage", "right_wing", "left_wing", "right_tail", "left_tail", "fin"}
     assert np.all(modes.shapes[:6] == 0.0) and modes.n_rigid == 0
+
+
+def test_shape_functions_the_sections_cannot_resolve_are_refused():
+    # Ten sections, ten bending functions, the last section at the tip where every
+    # clamped-free curvature vanishes: K has a null shape though M(0) is regular.
+    data = uniform_beam(sections=10, bending=10, torsion=2)
+    data["components"][0]["sections"]["inertia_chord"] = 0.05
+    regular = build_structure(parse_model(data))
+    assert solve_modes(regular, count=1).frequencies_hz[6] > 1.0
+    data["components"][0]["sections"]["station"][-1] = 6.0
+    with pytest.raises(StructureError, match="no strain energy") as error:
+        build_structure(parse_model(data))
+    assert error.value.field == "components[wing].shape_functions.bending"
+
+
+def test_as_many_tail_shape_functions_as_sections_give_no_zero_mode():
+    document = bundled_document("twinjet")
+    tail = next(c for c in document["components"] if c["name"] == "right_tail")
+    tail["shape_functions"] = {"bending": 20, "torsion": 2}
+    modes = solve_modes(build_structure(parse_model(document)), count=4)
+    assert modes.frequencies_hz[6] > 5.0  # the first W-B, 5.76 Hz

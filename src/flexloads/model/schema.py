@@ -72,8 +72,20 @@ class _Frozen(BaseModel):
 class ShapeFunctionCounts(_Frozen):
     """Number of assumed-mode shape functions per degree of freedom of a beam."""
 
-    bending: int = Field(2, ge=1, le=40, description="Shape functions per bending DOF (-).")
-    torsion: int = Field(2, ge=1, le=40, description="Shape functions for torsion (-).")
+    bending: int = Field(
+        2,
+        ge=1,
+        le=40,
+        description="Shape functions per bending DOF (-); at most the number of sections "
+        "of each beam they apply to.",
+    )
+    torsion: int = Field(
+        2,
+        ge=1,
+        le=40,
+        description="Shape functions for torsion (-); at most the number of sections of "
+        "each beam they apply to.",
+    )
 
 
 class _Table(_Frozen):
@@ -345,6 +357,26 @@ class Component(_Frozen):
 _AXIS_OF = {"forward": 0, "aft": 0, "right": 1, "left": 1, "up": 2, "down": 2}
 
 
+def _check_shape_function_count(component: Component, counts: ShapeFunctionCounts) -> None:
+    # The strain energy is a sum over the sections: curvature and twist rate sampled at n
+    # stations have rank at most n, so n + 1 shape functions of one DOF leave a
+    # combination with no strain energy, an elastic mode at 0 Hz.
+    n = len(component.sections.station)
+    for key in ("bending", "torsion"):
+        count = getattr(counts, key)
+        if count > n:
+            where = (
+                f"components[{component.name}].shape_functions.{key}"
+                if component.shape_functions is not None
+                else f"shape_functions.{key}"
+            )
+            raise ValueError(
+                f"{where}: {count} shape functions on the {n} sections of "
+                f"components[{component.name}]: at most one per section (more leave a "
+                "shape with no strain energy, a mode at 0 Hz)"
+            )
+
+
 class PointMass(_Frozen):
     """A concentrated mass (engine, payload, fuel) rigidly carried by a section."""
 
@@ -488,6 +520,8 @@ class Aircraft(_Frozen):
                     cycle = " -> ".join([*seen, node.name])
                     raise ValueError(f"components[{c.name}].parent: cycle in the tree: {cycle}")
                 seen.append(node.name)
+        for c in self.components:
+            _check_shape_function_count(c, self.shape_function_counts(c))
         if not any(m > 0.0 for c in self.components for m in c.sections.column("mass")) and (
             not self.point_masses
         ):

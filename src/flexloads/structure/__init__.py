@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from flexloads.model.schema import Aircraft
@@ -156,6 +157,31 @@ def _check_mass_matrix(M0: NDArray[np.float64], beams: tuple[Beam, ...]) -> None
     raise StructureError("components", "the mass matrix M(0) is singular")
 
 
+def _check_stiffness(
+    K: NDArray[np.float64], M0: NDArray[np.float64], beams: tuple[Beam, ...]
+) -> None:
+    # Each beam clamped at its root must be stiff in every shape it can take: a shape with
+    # no strain energy (shape functions the section quadrature cannot tell apart) would be
+    # an elastic mode at 0 Hz. M0 is positive definite here, so are its principal blocks.
+    for b in beams:
+        d = b.dofs
+        blocks = [(key, dof) for key, dof in (("bending", d.bending), ("bending", d.lateral),
+                  ("torsion", d.torsion)) if dof is not None]  # fmt: skip
+        idx = np.concatenate([np.arange(6 + dof.start, 6 + dof.stop) for _, dof in blocks])
+        sub = np.ix_(idx, idx)
+        lam, vectors = scipy.linalg.eigh(K[sub], M0[sub])
+        if lam[0] > 1e-12 * lam[-1]:
+            continue
+        keys = [key for key, dof in blocks for _ in range(dof.start, dof.stop)]
+        key = keys[int(np.argmax(np.abs(vectors[:, 0])))]
+        raise StructureError(
+            f"components[{b.name}].shape_functions.{key}",
+            f"a combination of the {key} shape functions has no strain energy at the "
+            f"{len(b.station)} sections (an elastic mode at 0 Hz): use fewer shape "
+            "functions or more sections",
+        )
+
+
 def build_structure(aircraft: Aircraft) -> Structure:
     """Assemble the full-order structural model.
 
@@ -172,13 +198,15 @@ def build_structure(aircraft: Aircraft) -> Structure:
     Raises
     ------
     StructureError
-        When M(0) is singular: a coordinate that carries no inertia.
+        When M(0) is singular (a coordinate that carries no inertia), or a beam has a
+        shape with no strain energy (more shape functions than its sections resolve).
     """
     beams = discretize(aircraft)
     nodes = build_nodes(aircraft, beams)
     M0 = mass_matrix(nodes)
     K = stiffness_matrix(beams, aircraft.strain_energy)
     _check_mass_matrix(M0, beams)
+    _check_stiffness(K, M0, beams)
     C = damping_matrix(K, M0, aircraft.damping)
     return Structure(aircraft=aircraft, beams=beams, nodes=nodes, M0=M0, K=K, C=C)
 
