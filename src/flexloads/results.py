@@ -113,8 +113,11 @@ def write_netcdf(dataset: xr.Dataset, path: str | Path) -> Path:
         The file written.
     """
     path = Path(path)
-    with atomic_destination(path) as temporary:
-        dataset.to_netcdf(temporary, engine="scipy")
+    with atomic_destination(path) as temporary, open(temporary, "wb") as stream:
+        # Through a file object we close ourselves: given a path, xarray keeps the file in a
+        # cache that the garbage collector closes, at no set time (and an interrupt there
+        # was reported as "Exception ignored" instead of stopping the run).
+        dataset.to_netcdf(stream, engine="scipy")
     return path
 
 

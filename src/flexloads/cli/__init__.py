@@ -16,7 +16,7 @@ import signal
 import sys
 from collections.abc import Sequence
 
-from flexloads import __version__
+from flexloads import __version__, interrupts
 from flexloads.cli import flight_commands, response_commands, structure_commands
 from flexloads.cli.common import DEFAULT_MODEL, EXIT_BAD_INPUT, CommandParser, check_options
 from flexloads.dynamics.trim import TrimError
@@ -58,17 +58,38 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status: 0 on success, 2 for bad input, 1 when the aircraft cannot be trimmed.
+        Exit status: 0 on success, 2 for bad input (a model file or an option, named in
+        one line on stderr), 1 for good input without an answer there (no trim, an unstable
+        case asked for a spectrum), 128 + the signal's number when stopped by Ctrl-C
+        (130) or SIGTERM (143).
     """
-    # A batch scheduler's SIGTERM ends the run like Ctrl-C: files being written are removed,
-    # finished ones stay (flexloads.files).
-    signal.signal(signal.SIGTERM, _exit_on_signal)
+    # Ctrl-C and a batch scheduler's SIGTERM end the run with one line: files being
+    # written are removed, finished ones stay (flexloads.files, flexloads.interrupts).
+    restore = interrupts.install()
+    try:
+        status = _main(argv)
+        interrupts.check()  # a signal held back inside a finalizer still ends the run
+        return status
+    except interrupts.Interrupted as exc:
+        print(f"flexloads: {interrupts.message(exc.signum)}", file=sys.stderr)
+        return int(exc.code)
+    except KeyboardInterrupt:  # a SIGINT before the handler was in place
+        print(f"flexloads: {interrupts.message(signal.SIGINT)}", file=sys.stderr)
+        return 128 + signal.SIGINT
+    finally:
+        restore()
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except interrupts.Interrupted:
+        raise
+    except SystemExit as exc:  # --help, --version, or a bad option (one line printed)
+        return exc.code if isinstance(exc.code, int) else EXIT_BAD_INPUT
     if args.command is None:
         args = parser.parse_args(["modes"])
-    if getattr(args, "count", 1) < 1:
-        parser.error("--count must be at least 1")
     try:
         check_options(args)
         return args.run(args)
@@ -81,10 +102,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # the reader (head, less) closed the pipe: not an error
         sys.stderr.close()
         return 0
-    except OSError as exc:  # e.g. --out where a folder cannot be created or written
-        print(f"flexloads: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
+    except OSError as exc:  # writing --out: a full disk, a folder made read-only meanwhile
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"flexloads: {where}{exc.strerror or exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
-
-
-def _exit_on_signal(signum: int, frame: object) -> None:
-    raise SystemExit(128 + signum)

@@ -3,26 +3,179 @@
 from __future__ import annotations
 
 import argparse
+import os
+import re
+import tempfile
+from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
 
 import numpy as np
 
-from flexloads.atmosphere import isa
 from flexloads.dynamics.eom import FlightModel, build_flight_model
 from flexloads.dynamics.linearize import PAPER_Q_RIGID, PAPER_R, LQRError, lqr_gain, lqr_weights
 from flexloads.dynamics.trim import TrimCondition, TrimResult, trim
-from flexloads.model import ModelError, load_model
+from flexloads.model import ModelError, bundled_models, load_model
 from flexloads.model.schema import Aircraft
 from flexloads.model.variants import with_elastic_axis_offset
 from flexloads.structure import Structure, StructureError, build_structure
 
 DEFAULT_MODEL = "twinjet"
 EXIT_BAD_INPUT = 2
+# Share of the memory the system reports available that one run may plan to fill: the rest
+# is for the model's matrices, the solvers' work arrays and everything else running.
+MEMORY_FRACTION = 0.5
+
+# An option's value that starts with "-" but is a number, a MIN:MAX:COUNT range or a
+# comma-separated list of numbers (1e-3, -.5, -5:400:80, -inf): argparse's own test knows
+# neither exponents nor ranges, and would take "-3e-2" for an option.
+_NUMBER = r"(?:(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|inf(?:inity)?|nan)"
+NEGATIVE_NUMBER = re.compile(rf"^-{_NUMBER}(?:[:,][-+]?{_NUMBER})*$", re.IGNORECASE)
+
+
+class Bounded:
+    """An argparse ``type=``: a number parsed and refused outside a physical range.
+
+    Parameters
+    ----------
+    low, high : float
+        The range, in the option's unit.
+    unit : str, optional
+        The unit, written after the range (``"m/s"``); empty for a number without one.
+    low_open, high_open : bool, optional
+        Whether the range excludes `low` (``high``): ``(0, 50]`` for a positive amplitude.
+    integer : bool, optional
+        Whether the value is a whole number.
+
+    Examples
+    --------
+    >>> Bounded(0, 50, "m/s", low_open=True).text
+    '(0, 50] m/s'
+    """
+
+    def __init__(
+        self,
+        low: float,
+        high: float,
+        unit: str = "",
+        *,
+        low_open: bool = False,
+        high_open: bool = False,
+        integer: bool = False,
+    ) -> None:
+        self.low, self.high, self.unit = low, high, unit
+        self.low_open, self.high_open, self.integer = low_open, high_open, integer
+        self.__name__ = "integer" if integer else "number"  # argparse names the type by it
+
+    @property
+    def text(self) -> str:
+        """The range as written in help texts and errors, e.g. ``[9, 500] m``."""
+        interval = (f"{'(' if self.low_open else '['}{self.low:g}, "
+                    f"{self.high:g}{')' if self.high_open else ']'}")  # fmt: skip
+        return f"{interval} {self.unit}".rstrip()
+
+    def __call__(self, text: str) -> float:
+        """Parse one option value.
+
+        Parameters
+        ----------
+        text : str
+            The value as given on the command line.
+
+        Returns
+        -------
+        float or int
+            The value, in range.
+
+        Raises
+        ------
+        argparse.ArgumentTypeError
+            When it is not a number or lies outside the range; argparse puts the option's
+            name before the message.
+        """
+        try:
+            value = int(text) if self.integer else float(text)
+        except ValueError:
+            kind = "a whole number" if self.integer else "a number"
+            raise argparse.ArgumentTypeError(f"{text!r} is not {kind}") from None
+        above = value > self.low if self.low_open else value >= self.low
+        below = value < self.high if self.high_open else value <= self.high
+        if not (above and below):  # NaN fails both
+            raise argparse.ArgumentTypeError(f"{text} is outside {self.text}")
+        return value
+
+
+class BoundedList:
+    """An argparse ``type=``: `count` comma-separated numbers, each in one range.
+
+    Parameters
+    ----------
+    count : int
+        How many numbers.
+    each : Bounded
+        The range of every one.
+    """
+
+    def __init__(self, count: int, each: Bounded) -> None:
+        self.count, self.each = count, each
+        self.__name__ = "list"
+
+    def __call__(self, text: str) -> tuple[float, ...]:
+        """Parse the list.
+
+        Parameters
+        ----------
+        text : str
+            The value as given, e.g. ``"1,1,1,0.01"``.
+
+        Returns
+        -------
+        tuple of float
+            The numbers, each in range.
+
+        Raises
+        ------
+        argparse.ArgumentTypeError
+            On a wrong count or a number out of range.
+        """
+        parts = [part.strip() for part in text.split(",")]
+        if len(parts) != self.count:
+            raise argparse.ArgumentTypeError(
+                f"{text!r}: give {self.count} comma-separated numbers, each in {self.each.text}"
+            )
+        return tuple(self.each(part) for part in parts)
+
+
+# The physical range of every numeric option, in one place (and in every help text).
+AIRSPEED = Bounded(1.0, 340.3, "m/s")  # up to Mach 1 at sea level; Mach < 1 checked at altitude
+ALTITUDE = Bounded(0.0, 20000.0, "m")  # the ISA model's range (flexloads.atmosphere)
+EA_OFFSET = Bounded(-5.0, 5.0, "m")
+FLIGHT_PATH = Bounded(-90.0, 90.0, "deg")
+LOAD_FACTOR = Bounded(-4.0, 10.0)
+GUST_AMPLITUDE = Bounded(-50.0, 50.0, "m/s")
+GUST_GRADIENT = Bounded(5.0, 1000.0, "m")
+GUST_DURATION = Bounded(0.01, 60.0, "s")
+FLIGHT_PROFILE_FACTOR = Bounded(0.0, 1.0, low_open=True)
+INTENSITY = Bounded(0.0, 50.0, "m/s", low_open=True)
+SIMULATED_TIME = Bounded(0.0, 600.0, "s", low_open=True)
+TIME_STEP = Bounded(1e-5, 1.0, "s")
+LQR_WEIGHT = Bounded(1e-12, 1e12)
+MODE_COUNT = Bounded(1, 1000, integer=True)
+ASF_COUNT = Bounded(1, 1000, integer=True)  # and at most the model's elastic DOF (checked)
+FIX_ANGLE_LIMIT = 90.0  # deg, a trim angle held by --fix
+FIX_THROTTLE_LIMIT = 1.5  # the trim's own upper bound on the throttle (flexloads.dynamics.trim)
 
 
 class CommandParser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line and exit status 2."""
+    """An argument parser whose errors are one line and exit status 2.
+
+    A value that starts with ``-`` but is a number (``-3e-2``), a range (``-5:400:80``) or a
+    list of numbers is taken as a value, not as an option.
+    """
+
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+        self._negative_number_matcher = NEGATIVE_NUMBER
 
     def error(self, message: str) -> NoReturn:
         """Print one line naming the problem and exit with status 2.
@@ -51,15 +204,20 @@ def add_model_argument(parser: argparse.ArgumentParser, required: bool = False) 
     required : bool, optional
         Whether it must be given; otherwise it defaults to the bundled twin-jet.
     """
+    names = ", ".join(bundled_models())
     if required:
-        parser.add_argument("model", help="model file or bundled name")
+        parser.add_argument("model", help=f"model file or bundled name: {names}")
     else:
         parser.add_argument("model", nargs="?", default=DEFAULT_MODEL,
-                            help=f"model file or bundled name ({DEFAULT_MODEL})")  # fmt: skip
+                            help=f"model file or bundled name: {names} "
+                            f"(default {DEFAULT_MODEL})")  # fmt: skip
 
 
 def check_options(args: argparse.Namespace) -> None:
-    """Check the numbers of a command line: finite, in range, and options that go together.
+    """Check the options that depend on each other, and that ``--out`` can be written.
+
+    Each number was already checked against its own range when parsed (`Bounded`); this
+    is what one option alone cannot say, checked before any model is loaded.
 
     Parameters
     ----------
@@ -71,41 +229,18 @@ def check_options(args: argparse.Namespace) -> None:
     ModelError
         On the first bad option, naming it.
     """
-    numbers = ("airspeed", "altitude", "flight_path", "load_factor", "amplitude", "time", "dt",
-               "density", "gradient", "duration", "ea_offset", "fg", "intensity",
-               "lqr_q")  # fmt: skip
-    for name in numbers:
-        value = getattr(args, name, None)
-        if value is not None and not np.isfinite(value):
-            raise ModelError("command line", f"--{name.replace('_', '-')}", "must be finite")
-    for name in ("airspeed", "density", "gradient", "duration", "time", "dt"):
-        value = getattr(args, name, None)
-        if value is not None and not value > 0:
-            raise ModelError("command line", f"--{name}", f"must be positive, got {value:g}")
-    altitude = getattr(args, "altitude", None)
-    if altitude is not None:
-        try:
-            isa(altitude)
-        except ValueError as exc:
-            raise ModelError("command line", "--altitude", str(exc)) from None
-    if hasattr(args, "clamped") and args.command in ("flutter", "divergence"):
+    if hasattr(args, "clamped") and args.command in ("flutter", "divergence", "modes"):
         if args.clamped and not args.component:
             raise ModelError("command line", "--clamped", "needs --component NAME")
         if args.component and not args.clamped:
             raise ModelError("command line", "--component", "is only used with --clamped")
-    out = getattr(args, "out", None)
-    if out is not None:  # before any computation is spent on a result that cannot be written
-        folder_wanted = args.command in ("gust", "turbulence")
-        if not out.strip():
-            raise ModelError("command line", "--out", "is empty")
-        if folder_wanted and Path(out).exists() and not Path(out).is_dir():
-            raise ModelError("command line", "--out", f"{out} is a file: give a folder")
-        if not folder_wanted and Path(out).is_dir():
-            raise ModelError("command line", "--out", f"{out} is a folder: give a file name")
-        if args.command == "flutter" and Path(out).suffix != ".nc":
-            raise ModelError("command line", "--out", f"{Path(out).name}: give a .nc file")
+    density = getattr(args, "density", None)
+    if density is not None and not density > 0:  # NaN too; its range is its option's own
+        raise ModelError("command line", "--density", f"must be positive, got {density:g}")
+    if args.command == "gust" and not args.dt < args.time:
+        raise ModelError("command line", "--dt", f"{args.dt:g} s must be below --time "
+                         f"{args.time:g} s")  # fmt: skip
     if hasattr(args, "lqr_r"):
-        lqr_weights_of(args, 6)  # checked before any trim is spent on a bad weight
         weighted = (args.lqr_q, args.lqr_r) != (None, None)
         if weighted and getattr(args, "open_loop", False):
             raise ModelError("command line", "--lqr-q/--lqr-r", "are not used with --open-loop")
@@ -117,11 +252,145 @@ def check_options(args: argparse.Namespace) -> None:
         if args.free and args.density is not None:
             raise ModelError("command line", "--density", "the free aircraft trims in ISA: "
                              "give --altitude")  # fmt: skip
-    if args.command in ("gust", "turbulence") and args.fg is not None:
-        if args.command == "gust" and not args.cs25:
-            raise ModelError("command line", "--fg", "is only used with --cs25")
-        if not 0 < args.fg <= 1:
-            raise ModelError("command line", "--fg", f"F_g lies in (0, 1], got {args.fg:g}")
+    if args.command == "gust" and args.fg is not None and not args.cs25:
+        raise ModelError("command line", "--fg", "is only used with --cs25")
+    if args.command == "turbulence" and args.intensity is not None and args.fg is not None:
+        raise ModelError("command line", "--fg", "is not used with --intensity")
+    out = getattr(args, "out", None)
+    if out is not None:  # before any computation is spent on a result that cannot be written
+        if args.command in ("gust", "turbulence"):
+            check_output_folder(out)
+        else:
+            suffixes = {"flutter": (".nc",), "linearize": (".npz", ".nc")}.get(args.command)
+            check_output_file(out, suffixes)
+
+
+def check_output_folder(out: str) -> Path:
+    """Create the ``--out`` folder if missing and probe that a file can be made in it.
+
+    Parameters
+    ----------
+    out : str
+        The folder given.
+
+    Returns
+    -------
+    Path
+        The folder.
+
+    Raises
+    ------
+    ModelError
+        Naming ``--out`` and the folder, when it is empty, a file, or cannot be written.
+    """
+    if not out.strip():
+        raise ModelError("command line", "--out", "is empty")
+    folder = Path(out)
+    if folder.exists() and not folder.is_dir():
+        raise ModelError("command line", "--out", f"{out} is a file: give a folder")
+    _probe_folder(folder, out)
+    return folder
+
+
+def check_output_file(out: str, suffixes: Sequence[str] | None = None) -> Path:
+    """Check an ``--out`` file before the run: its suffix, its folder, and that it is writable.
+
+    Parameters
+    ----------
+    out : str
+        The file given.
+    suffixes : sequence of str, optional
+        The suffixes accepted (``(".nc",)``); any when not given.
+
+    Returns
+    -------
+    Path
+        The file.
+
+    Raises
+    ------
+    ModelError
+        Naming ``--out`` and the file: empty, a folder, a device or other special file, a
+        wrong suffix, or a folder where no file can be made.
+    """
+    if not out.strip():
+        raise ModelError("command line", "--out", "is empty")
+    path = Path(out)
+    if path.is_dir():
+        raise ModelError("command line", "--out", f"{out} is a folder: give a file name")
+    if path.exists() and not path.is_file():
+        # Renaming a result onto /dev/full or a pipe would replace the device, not write it.
+        raise ModelError("command line", "--out", f"{out} is not a regular file")
+    if suffixes and path.suffix not in suffixes:
+        raise ModelError("command line", "--out", f"{path.name}: give a "
+                         f"{' or '.join(suffixes)} file")  # fmt: skip
+    _probe_folder(path.parent, out)
+    return path
+
+
+def _probe_folder(folder: Path, out: str) -> None:
+    # Create the folder, then a file in it: permissions, a read-only file system or a path
+    # through a regular file all show here, not after the run.
+    existing = next(p for p in (folder.absolute(), *folder.absolute().parents) if p.exists())
+    if not existing.is_dir():
+        raise ModelError("command line", "--out", f"{out}: {existing} is a file, not a folder")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder, prefix=".flexloads-probe."):
+            pass
+    except OSError as exc:
+        raise ModelError("command line", "--out", f"{out}: {exc.strerror or exc}") from None
+
+
+def available_memory() -> int:
+    """The memory the system reports available to a new allocation, bytes.
+
+    Returns
+    -------
+    int
+        ``MemAvailable`` of ``/proc/meminfo`` where there is one, else the free physical
+        pages.
+    """
+    try:
+        with open("/proc/meminfo", encoding="ascii") as meminfo:
+            for line in meminfo:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+
+
+def check_memory(needed: float, options: str, what: str) -> None:
+    """Refuse a run whose arrays would not fit in `MEMORY_FRACTION` of the available memory.
+
+    Parameters
+    ----------
+    needed : float
+        Estimated bytes the run's arrays take.
+    options : str
+        The options that set the size, to name in the error (``"--time/--dt"``).
+    what : str
+        What takes the memory, in words (``"160001 samples of 76 states"``).
+
+    Raises
+    ------
+    ModelError
+        When `needed` exceeds the limit.
+    """
+    limit = MEMORY_FRACTION * available_memory()
+    if needed > limit:
+        raise ModelError("command line", options, f"{what} need about {_bytes(needed)}, more "
+                         f"than {MEMORY_FRACTION:.0%} of the {_bytes(limit / MEMORY_FRACTION)} "
+                         "of memory available")  # fmt: skip
+
+
+def _bytes(size: float) -> str:
+    for unit in ("B", "KiB", "MiB", "GiB"):
+        if size < 1024:
+            return f"{size:.3g} {unit}"
+        size /= 1024
+    return f"{size:.3g} TiB"
 
 
 def load_structure(model: str) -> tuple[Aircraft, Structure]:
@@ -179,10 +448,13 @@ def add_lqr_arguments(parser: argparse.ArgumentParser) -> None:
     parser : argparse.ArgumentParser
         A sub-command's parser.
     """
-    parser.add_argument("--lqr-q", type=float,
-                        help=f"Q on the rigid-body displacements ({PAPER_Q_RIGID:g})")  # fmt: skip
-    parser.add_argument("--lqr-r", help="R on elevator,aileron,rudder,thrust "
-                        f"({','.join(f'{r:g}' for r in PAPER_R)})")  # fmt: skip
+    parser.add_argument("--lqr-q", type=LQR_WEIGHT, metavar="Q",
+                        help=f"LQR weight on the rigid-body displacements, in {LQR_WEIGHT.text} "
+                        f"(default {PAPER_Q_RIGID:g}, the paper's)")  # fmt: skip
+    parser.add_argument("--lqr-r", type=BoundedList(4, LQR_WEIGHT), metavar="R,R,R,R",
+                        help="LQR weights on elevator,aileron,rudder,throttle, each in "
+                        f"{LQR_WEIGHT.text} (default {','.join(f'{r:g}' for r in PAPER_R)}, "
+                        "the paper's)")  # fmt: skip
 
 
 def lqr_weights_of(args: argparse.Namespace, state_size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -201,14 +473,7 @@ def lqr_weights_of(args: argparse.Namespace, state_size: int) -> tuple[np.ndarra
         `flexloads.dynamics.linearize.lqr_weights`.
     """
     rigid = PAPER_Q_RIGID if args.lqr_q is None else args.lqr_q
-    controls = PAPER_R
-    if args.lqr_r is not None:
-        try:
-            controls = tuple(float(r) for r in args.lqr_r.split(","))
-        except ValueError:
-            raise ModelError(
-                "command line", "--lqr-r", f"{args.lqr_r!r}: give four numbers"
-            ) from None
+    controls = PAPER_R if args.lqr_r is None else args.lqr_r
     try:
         return lqr_weights(state_size, rigid, controls)  # type: ignore[arg-type]
     except ValueError as exc:
@@ -247,9 +512,36 @@ def add_flight_condition(parser: argparse.ArgumentParser) -> None:
     parser : argparse.ArgumentParser
         A sub-command's parser.
     """
-    parser.add_argument("--airspeed", type=float, default=250.0, help="m/s TAS (250)")
-    parser.add_argument("--altitude", type=float, default=7620.0, help="m (7620)")
-    parser.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
+    parser.add_argument("--airspeed", type=AIRSPEED, default=250.0,
+                        help=f"true airspeed, in {AIRSPEED.text} and below Mach 1 "
+                        "(default 250)")  # fmt: skip
+    add_altitude_argument(parser)
+    add_ea_offset_argument(parser)
+
+
+def add_altitude_argument(parser: argparse.ArgumentParser) -> None:
+    """``--altitude``: geopotential altitude of the ISA, 7620 m by default.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        A sub-command's parser.
+    """
+    parser.add_argument("--altitude", type=ALTITUDE, default=7620.0,
+                        help=f"ISA altitude, in {ALTITUDE.text} (default 7620)")  # fmt: skip
+
+
+def add_ea_offset_argument(parser: argparse.ArgumentParser) -> None:
+    """``--ea-offset``: the elastic axis of wings and tails moved to this offset.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        A sub-command's parser.
+    """
+    parser.add_argument("--ea-offset", type=EA_OFFSET, metavar="M",
+                        help="elastic axis of wings and tails, m aft of the r.a, in "
+                        f"{EA_OFFSET.text} (default: the model's)")  # fmt: skip
 
 
 def trim_level_flight(args: argparse.Namespace, model: FlightModel) -> TrimResult:

@@ -13,6 +13,13 @@ from flexloads.aero.flutter import aeroelastic_matrices, stability_sweep
 from flexloads.aero.static import divergence
 from flexloads.atmosphere import isa
 from flexloads.cli.common import (
+    ASF_COUNT,
+    FIX_ANGLE_LIMIT,
+    FIX_THROTTLE_LIMIT,
+    FLIGHT_PATH,
+    LOAD_FACTOR,
+    add_altitude_argument,
+    add_ea_offset_argument,
     add_flight_condition,
     add_lqr_arguments,
     add_model_argument,
@@ -50,11 +57,21 @@ def register(sub: Any) -> None:
     sub : argparse._SubParsersAction
         The ``flexloads`` command's sub-parsers.
     """
-    trim_cmd = sub.add_parser("trim", help="steady level flight with static deformation")
+    trim_cmd = sub.add_parser(
+        "trim",
+        help="steady flight with static deformation",
+        description="Trim the flexible aircraft in steady flight (level, climbing or pulling "
+        "up). Prints the attitude, the controls, the residual and the tip deflection and "
+        "twist of every component (--json: one JSON document with the deformation at every "
+        "station); writes no file.",
+    )
     add_model_argument(trim_cmd)
     add_flight_condition(trim_cmd)
-    trim_cmd.add_argument("--flight-path", type=float, default=0.0, help="climb angle, deg")
-    trim_cmd.add_argument("--load-factor", type=float, default=1.0, help="pull-up n (1)")
+    trim_cmd.add_argument("--flight-path", type=FLIGHT_PATH, default=0.0, metavar="DEG",
+                          help=f"climb angle, in {FLIGHT_PATH.text} (default 0)")  # fmt: skip
+    trim_cmd.add_argument("--load-factor", type=LOAD_FACTOR, default=1.0, metavar="N",
+                          help=f"normal load factor of a pull-up, in {LOAD_FACTOR.text} "
+                          "(default 1)")  # fmt: skip
     trim_cmd.add_argument(
         "--free",
         help="comma-separated variables solved for (default "
@@ -62,17 +79,32 @@ def register(sub: Any) -> None:
     )
     trim_cmd.add_argument(
         "--fix", action="append", default=[], metavar="NAME=VALUE",
-        help="hold a variable at a value (deg, throttle as a fraction); repeatable",
+        help=f"hold a variable at a value: angles in [-{FIX_ANGLE_LIMIT:g}, "
+        f"{FIX_ANGLE_LIMIT:g}] deg, throttle in [0, {FIX_THROTTLE_LIMIT:g}]; repeatable",
     )  # fmt: skip
     trim_cmd.add_argument("--json", action="store_true", help="print one JSON document")
     trim_cmd.set_defaults(run=_run_trim)
 
-    div = sub.add_parser("divergence", help="static aeroelastic divergence")
+    div = sub.add_parser(
+        "divergence",
+        help="static aeroelastic divergence",
+        description="The divergence dynamic pressure and speed of the restrained aircraft, or "
+        "of one component clamped at its root, at one air density. Prints them (--json: one "
+        "JSON document); writes no file.",
+    )
     _add_aeroelastic_arguments(div)
     div.add_argument("--json", action="store_true", help="print one JSON document")
     div.set_defaults(run=_run_divergence)
 
-    flutter = sub.add_parser("flutter", help="V-g sweep: flutter and divergence speeds")
+    flutter = sub.add_parser(
+        "flutter",
+        help="V-g sweep: flutter and divergence speeds",
+        description="A V-g sweep of the restrained aircraft or a clamped component (or, with "
+        "--free, of the free aircraft trimmed at every speed). Prints the flutter speed and "
+        "frequency and the divergence speed, or where the free aircraft turns unstable "
+        "(--json: one JSON document with the damping and frequency of every root); with "
+        "--out, writes the V-g and V-f data to FILE.nc.",
+    )
     _add_aeroelastic_arguments(flutter)
     flutter.add_argument("--speeds", default="5:400:80", help="MIN:MAX:COUNT m/s (5:400:80)")
     flutter.add_argument(
@@ -82,16 +114,34 @@ def register(sub: Any) -> None:
     )
     flutter.add_argument("--lqr", action="store_true", help="with --free: the LQR on")
     add_lqr_arguments(flutter)
-    flutter.add_argument("--out", help="write the V-g and V-f data to FILE.nc")
+    flutter.add_argument(
+        "--out",
+        metavar="FILE.nc",
+        help="write the V-g and V-f data to FILE.nc (its folder is made)",
+    )
     flutter.add_argument("--json", action="store_true", help="print one JSON document")
     flutter.set_defaults(run=_run_flutter)
 
-    lin = sub.add_parser("linearize", help="first-order model about trim: A, B, E, the LQR")
+    lin = sub.add_parser(
+        "linearize",
+        help="first-order model about trim: A, B, E, the LQR",
+        description="Trim, then linearize about the trim (optionally reduced on the lowest "
+        "aircraft shape functions) and close the LQR. Prints the model's size and its least "
+        "damped roots open and closed loop (--json: one JSON document); with --out, writes "
+        "A, B, E, E_lateral, the gain G, the trim and the strip delays to FILE.npz or FILE.nc.",
+    )
     add_model_argument(lin)
     add_flight_condition(lin)
-    lin.add_argument("--asf", type=int, help="reduce to 6 + N DOF on the N lowest ASF (18)")
+    lin.add_argument("--asf", type=ASF_COUNT, metavar="N",
+                     help="reduce to 6 + N DOF on the N lowest elastic aircraft shape "
+                     "functions, N from 1 to the model's elastic DOF (the paper: 18); "
+                     "default: no reduction, the full model")  # fmt: skip
     add_lqr_arguments(lin)
-    lin.add_argument("--out", help="write the matrices to FILE.npz or FILE.nc")
+    lin.add_argument(
+        "--out",
+        metavar="FILE",
+        help="write the matrices to FILE.npz or FILE.nc (its folder is made)",
+    )
     lin.add_argument("--json", action="store_true", help="print one JSON document")
     lin.set_defaults(run=_run_linearize)
 
@@ -102,8 +152,8 @@ def _add_aeroelastic_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--component", help="component to clamp at its root (with --clamped)")
     parser.add_argument("--clamped", action="store_true", help="clamp --component at its root")
     parser.add_argument("--density", type=float, help="air density, kg/m³")
-    parser.add_argument("--altitude", type=float, default=7620.0, help="m, for the ISA density")
-    parser.add_argument("--ea-offset", type=float, help="e.a of wings and tails, m aft of r.a")
+    add_altitude_argument(parser)
+    add_ea_offset_argument(parser)
 
 
 def _run_trim(args: argparse.Namespace) -> int:
@@ -115,6 +165,11 @@ def _run_trim(args: argparse.Namespace) -> int:
             fixed[name.strip()] = float(value)
         except ValueError:
             raise ModelError("command line", "--fix", f"{item!r} is not NAME=NUMBER") from None
+        low, high = (0.0, FIX_THROTTLE_LIMIT) if name.strip() == "throttle" else (
+            -FIX_ANGLE_LIMIT, FIX_ANGLE_LIMIT)  # fmt: skip
+        if not low <= fixed[name.strip()] <= high:
+            raise ModelError("command line", "--fix", f"{item}: {name.strip()} is outside "
+                             f"[{low:g}, {high:g}]")  # fmt: skip
     free = DEFAULT_FREE if args.free is None else tuple(v.strip() for v in args.free.split(","))
     free = tuple(v for v in free if v not in fixed)
     try:

@@ -11,9 +11,17 @@ import numpy as np
 
 from flexloads.atmosphere import SEA_LEVEL_DENSITY, isa
 from flexloads.cli.common import (
+    FLIGHT_PROFILE_FACTOR,
+    GUST_AMPLITUDE,
+    GUST_DURATION,
+    GUST_GRADIENT,
+    INTENSITY,
+    SIMULATED_TIME,
+    TIME_STEP,
     add_flight_condition,
     add_lqr_arguments,
     add_model_argument,
+    check_memory,
     finite_or_none,
     load_flight_model,
     lqr_gain_of,
@@ -24,6 +32,7 @@ from flexloads.dynamics.linearize import LinearModel, linearize
 from flexloads.dynamics.stability import neutral_roots
 from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import (
+    GRADIENT_RANGE,
     OneMinusCosineGust,
     continuous_turbulence_intensity,
     design_gust_velocity,
@@ -39,6 +48,7 @@ from flexloads.response import (
 )
 from flexloads.results import write_netcdf
 
+CS25_LOW, CS25_HIGH = GRADIENT_RANGE  # m, CS-25.341(a)(1)
 N0_TAIL_LIMIT = 0.05  # share of ∫ω²Φ in the grid's top octave above which N₀ is flagged
 
 
@@ -50,41 +60,75 @@ def register(sub: Any) -> None:
     sub : argparse._SubParsersAction
         The ``flexloads`` command's sub-parsers.
     """
-    gust = sub.add_parser("gust", help="first-order response to a 1-cosine gust")
+    gust = sub.add_parser(
+        "gust",
+        help="response to a 1-cosine gust",
+        description="Trim, linearize and fly the aircraft through a 1-cosine gust (the "
+        "paper's 5 m/s over 4 s by default, or CS-25.341(a)'s design gust). Prints the peak "
+        "responses about the trim, the tip motions and the control deflections and rates "
+        "against their limits (--json: one JSON document); with --out, writes the time "
+        "histories to FOLDER/gust_response.nc.",
+    )
     add_model_argument(gust)
-    gust.add_argument("--amplitude", type=float, default=5.0, help="peak m/s TAS (5)")
+    gust.add_argument("--amplitude", type=GUST_AMPLITUDE, default=5.0, metavar="U",
+                      help=f"peak gust velocity, m/s TAS, in {GUST_AMPLITUDE.text}, negative "
+                      "down (or to port) (default 5)")  # fmt: skip
     size = gust.add_mutually_exclusive_group()
-    size.add_argument("--gradient", type=float, help="gust gradient H, m (half its length)")
-    size.add_argument("--duration", type=float, default=4.0, help="s to cross it (4.0)")
-    gust.add_argument("--cs25", action="store_true", help="CS-25.341(a) U_ds for --gradient")
+    size.add_argument("--gradient", type=GUST_GRADIENT, metavar="H",
+                      help=f"gust gradient H (half its length), in {GUST_GRADIENT.text}; "
+                      f"with --cs25 in [{CS25_LOW:g}, {CS25_HIGH:g}] m")  # fmt: skip
+    size.add_argument("--duration", type=GUST_DURATION, default=4.0, metavar="T",
+                      help=f"time to cross the gust, in {GUST_DURATION.text} "
+                      "(default 4)")  # fmt: skip
+    gust.add_argument("--cs25", action="store_true",
+                      help="CS-25.341(a)'s design gust velocity U_ds for --gradient")  # fmt: skip
     gust.add_argument("--lateral", action="store_true", help="a lateral gust (on the fin)")
-    gust.add_argument("--fg", type=float, help="flight-profile factor F_g with --cs25 (1)")
+    gust.add_argument("--fg", type=FLIGHT_PROFILE_FACTOR, metavar="F_G",
+                      help=f"flight-profile alleviation factor F_g with --cs25, in "
+                      f"{FLIGHT_PROFILE_FACTOR.text} (default 1)")  # fmt: skip
     _add_case_arguments(gust)
     gust.add_argument(
         "--method",
         choices=METHODS,
         default="direct",
-        help="linear coupled system (direct), the paper's zero/first-order procedure, "
-        "or the nonlinear equations",
+        help="linear coupled system (direct, the default), the paper's zero/first-order "
+        "procedure, or the nonlinear equations",
     )
-    gust.add_argument("--time", type=float, default=8.0, help="s simulated (8)")
-    gust.add_argument("--dt", type=float, default=0.005, help="time step, s (0.005)")
+    gust.add_argument("--time", type=SIMULATED_TIME, default=8.0, metavar="S",
+                      help=f"time simulated, in {SIMULATED_TIME.text} (default 8)")  # fmt: skip
+    gust.add_argument("--dt", type=TIME_STEP, default=0.005, metavar="S",
+                      help=f"time step, in {TIME_STEP.text}, below --time (default 0.005); "
+                      "a run whose time histories would fill more than half the available "
+                      "memory is refused")  # fmt: skip
     gust.add_argument("--json", action="store_true", help="print one JSON document")
-    gust.add_argument("--out", help="folder for gust_response.nc")
+    gust.add_argument(
+        "--out",
+        metavar="FOLDER",
+        help="write FOLDER/gust_response.nc (the folder is made if missing)",
+    )
     gust.set_defaults(run=_run_gust)
 
     turbulence = sub.add_parser(
-        "turbulence", help="continuous turbulence (CS-25.341(b)): A-bar, N0, U_sigma*A-bar"
+        "turbulence",
+        help="continuous turbulence (CS-25.341(b)): A-bar, N0, U_sigma*A-bar",
+        description="Trim and linearize the aircraft, then its frequency-domain response to "
+        "von Kármán turbulence (CS-25.341(b)). Prints A-bar, N0 and U_sigma*A-bar of every "
+        "output (--json: one JSON document); with --out, writes the spectra to "
+        "FOLDER/turbulence_response.nc.",
     )
     add_model_argument(turbulence)
     turbulence.add_argument("--lateral", action="store_true", help="lateral turbulence")
-    turbulence.add_argument("--fg", type=float, help="flight-profile factor F_g (1)")
-    turbulence.add_argument(
-        "--intensity", type=float, help="U_sigma, m/s TAS (default: CS-25's at the altitude × F_g)"
-    )
+    turbulence.add_argument("--fg", type=FLIGHT_PROFILE_FACTOR, metavar="F_G",
+                            help="flight-profile alleviation factor F_g, in "
+                            f"{FLIGHT_PROFILE_FACTOR.text} (default 1)")  # fmt: skip
+    turbulence.add_argument("--intensity", type=INTENSITY, metavar="U_SIGMA",
+                            help=f"U_sigma, m/s TAS, in {INTENSITY.text} (default: CS-25's "
+                            "at the altitude × F_g)")  # fmt: skip
     _add_case_arguments(turbulence)
     turbulence.add_argument("--json", action="store_true", help="print one JSON document")
-    turbulence.add_argument("--out", help="folder for turbulence_response.nc")
+    turbulence.add_argument("--out", metavar="FOLDER",
+                            help="write FOLDER/turbulence_response.nc (the folder is made if "
+                            "missing)")  # fmt: skip
     turbulence.set_defaults(run=_run_turbulence)
 
 
@@ -92,6 +136,30 @@ def _add_case_arguments(parser: argparse.ArgumentParser) -> None:
     add_flight_condition(parser)
     parser.add_argument("--open-loop", action="store_true", help="no LQR feedback")
     add_lqr_arguments(parser)
+
+
+def gust_memory(model: FlightModel, samples: int) -> float:
+    """Bytes a gust run's arrays take, an upper estimate made before any trim.
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model (12 + 2n states, m strips, c components).
+    samples : int
+        Time samples k.
+
+    Returns
+    -------
+    float
+        8 k (6 (12 + 2n) + 2 m + 2 (6 + n) + 6 c + 16) bytes: the state histories (the
+        response, the forcing ``E w``, the paper's orders apart, the file's copy), the strip
+        gust inputs, the velocities, the tip motions and the controls, all float64.
+    """
+    states = 12 + 2 * model.n_elastic
+    strips = len(model.strips.position)
+    components = len(model.structure.beams)
+    per_sample = 6 * states + 2 * strips + 2 * (6 + model.n_elastic) + 6 * components + 16
+    return 8.0 * samples * per_sample
 
 
 def _linear_case(
@@ -140,13 +208,14 @@ def _gust_of(args: argparse.Namespace, model: FlightModel) -> tuple[OneMinusCosi
 
 def _run_gust(args: argparse.Namespace) -> int:
     model = load_flight_model(args)
-    if not (args.time > 0 and 0 < args.dt < args.time):
-        raise ModelError("command line", "--time/--dt", "need 0 < dt < time")
+    samples = int(np.floor(args.time / args.dt + 0.5)) + 1
+    check_memory(gust_memory(model, samples), "--time/--dt",
+                 f"{samples} samples of {12 + 2 * model.n_elastic} states")  # fmt: skip
     if args.method == "paper" and args.lateral:
         raise ModelError("command line", "--lateral", "use --method direct or nonlinear")
     gust, description = _gust_of(args, model)
     result, linear, gain = _linear_case(args, model)
-    times = np.arange(0.0, args.time + args.dt / 2, args.dt)
+    times = args.dt * np.arange(samples)
     attrs = _case_attrs(args, model, description)
     dataset = fly_gust(model, result, linear, gust, times, method=args.method, gain=gain,
                        attrs=attrs)  # fmt: skip
@@ -189,12 +258,6 @@ def _run_gust(args: argparse.Namespace) -> int:
 
 def _run_turbulence(args: argparse.Namespace) -> int:
     model = load_flight_model(args)
-    if args.fg is not None and not 0 < args.fg <= 1:
-        raise ModelError("command line", "--fg", f"F_g lies in (0, 1], got {args.fg:g}")
-    if args.intensity is not None and args.fg is not None:
-        raise ModelError("command line", "--fg", "is not used with --intensity")
-    if args.intensity is not None and not args.intensity > 0:
-        raise ModelError("command line", "--intensity", f"must be positive, got {args.intensity:g}")
     intensity = args.intensity
     if intensity is None:
         intensity = continuous_turbulence_intensity(

@@ -7,7 +7,7 @@ import dataclasses
 import json
 from typing import Any
 
-from flexloads.cli.common import add_model_argument, load_structure
+from flexloads.cli.common import MODE_COUNT, add_model_argument, load_structure
 from flexloads.files import write_text_atomically
 from flexloads.mass_properties import mass_properties
 from flexloads.model import ModelError
@@ -24,23 +24,47 @@ def register(sub: Any) -> None:
     sub : argparse._SubParsersAction
         The ``flexloads`` command's sub-parsers.
     """
-    modes = sub.add_parser("modes", help="aircraft shape functions (a table like Table 3)")
+    modes = sub.add_parser(
+        "modes",
+        help="aircraft shape functions (a table like Table 3)",
+        description="The vibration modes of the free aircraft (six rigid-body modes, then the "
+        "elastic ones), or of one component clamped at its root. Prints each mode's frequency "
+        "and predominant shape (--json: one JSON document, with the strain-energy shares); "
+        "writes no file.",
+    )
     add_model_argument(modes)
-    modes.add_argument("--count", type=int, default=20, help="elastic modes to list (default 20)")
+    modes.add_argument("--count", type=MODE_COUNT, default=20, metavar="N",
+                       help=f"elastic modes to list, in {MODE_COUNT.text} and at most the "
+                       "model's elastic DOF (default 20)")  # fmt: skip
     modes.add_argument("--component", help="component to clamp at its root (with --clamped)")
     modes.add_argument("--clamped", action="store_true", help="clamp --component at its root")
     modes.add_argument("--json", action="store_true", help="print one JSON document")
     modes.set_defaults(run=_run_modes)
 
-    mass = sub.add_parser("mass", help="mass, c.g. and inertia about the c.g.")
+    mass = sub.add_parser(
+        "mass",
+        help="mass, c.g. and inertia about the c.g.",
+        description="The undeformed aircraft's mass (kg), centre of gravity (m, body axes) and "
+        "inertia about the c.g. (kg·m²). Prints them (--json: one JSON document, its units "
+        "under 'units'); writes no file.",
+    )
     add_model_argument(mass)
     mass.add_argument("--json", action="store_true", help="print one JSON document")
     mass.set_defaults(run=_run_mass)
 
-    tune_cmd = sub.add_parser("tune", help="scale stiffness and mass to match frequencies")
+    tune_cmd = sub.add_parser(
+        "tune",
+        help="scale stiffness and mass to match frequencies",
+        description="Scale stiffness and mass, within bounds, so that the model's frequencies "
+        "match measured ones (a ground-vibration test). Prints each target before and after "
+        "and the factors (--json: one JSON document); with --out, writes the tuned model "
+        "file.",
+    )
     add_model_argument(tune_cmd, required=True)
     tune_cmd.add_argument("--targets", required=True, help="targets file (TOML)")
-    tune_cmd.add_argument("--out", help="write the tuned model file here")
+    tune_cmd.add_argument(
+        "--out", metavar="FILE.toml", help="write the tuned model file here (its folder is made)"
+    )
     tune_cmd.add_argument("--json", action="store_true", help="print one JSON document")
     tune_cmd.set_defaults(run=_run_tune)
 
@@ -102,6 +126,9 @@ def _run_mass(args: argparse.Namespace) -> int:
             "mass": props.mass,
             "cg": [float(x) for x in props.cg],
             "inertia": moments,
+            # Units of the keys above; the c.g. in body axes x forward, y starboard, z down.
+            "units": {"mass": "kg", "cg": "m", "inertia": "kg m2"},
+            "axes": "body: x forward, y starboard, z down; inertia about the c.g.",
         }
         print(json.dumps(document, indent=2))
         return 0

@@ -1,0 +1,138 @@
+"""Ctrl-C and SIGTERM end a run with one line and exit status 128 + the signal's number.
+
+Python runs a signal handler between two bytecodes of the main thread, wherever that is:
+also inside an object's ``__del__`` (a netCDF file manager collected by the garbage
+collector), where an exception is printed as "Exception ignored" and dropped — the run
+would go on and end with status 0. So the handler raises `Interrupted` only where it
+propagates; inside a finalizer it records the signal and comes back a few milliseconds
+later (SIGALRM). `check` raises a recorded signal at the points that must not go on past
+one (before a result file is put in place, at the end of the command), and `deferred`
+holds signals off across the few lines that create or remove a temporary file, so that
+an interrupt never leaves one behind.
+"""
+
+from __future__ import annotations
+
+import signal
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from types import FrameType
+
+__all__ = ["Interrupted", "check", "deferred", "install", "message"]
+
+SIGNALS = (signal.SIGINT, signal.SIGTERM)
+RETRY_S = 0.005  # s before a signal caught inside a finalizer is raised again
+# Frames whose exceptions Python prints and drops: finalizers.
+_UNSAFE = frozenset({"__del__", "finalize.__call__", "finalize._exitfunc"})
+
+_pending: int | None = None
+
+
+class Interrupted(SystemExit):
+    """The run was stopped by a signal: exit status 128 + its number.
+
+    Parameters
+    ----------
+    signum : int
+        The signal (``signal.SIGINT``, ``signal.SIGTERM``).
+    """
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(128 + signum)
+        self.signum = signum
+
+
+def message(signum: int) -> str:
+    """The one line printed for a signal, e.g. ``interrupted (SIGINT)``.
+
+    Parameters
+    ----------
+    signum : int
+        The signal.
+
+    Returns
+    -------
+    str
+        What happened, in words.
+    """
+    name = signal.Signals(signum).name
+    return f"interrupted ({name})" if signum == signal.SIGINT else f"stopped by {name}"
+
+
+def _in_finalizer(frame: FrameType | None) -> bool:
+    while frame is not None:
+        code = frame.f_code
+        if code.co_name in _UNSAFE or code.co_qualname in _UNSAFE:
+            return True
+        frame = frame.f_back
+    return False
+
+
+def _handler(signum: int, frame: FrameType | None) -> None:
+    global _pending
+    if signum != signal.SIGALRM:
+        _pending = signum
+    if _pending is None:  # a stray alarm
+        return
+    if _in_finalizer(frame):  # raising here would be dropped: try again shortly
+        signal.setitimer(signal.ITIMER_REAL, RETRY_S)
+        return
+    raise Interrupted(_pending)
+
+
+def install() -> Callable[[], None]:
+    """Route SIGINT and SIGTERM to `Interrupted`; a no-op outside the main thread.
+
+    Returns
+    -------
+    callable
+        Restores the handlers there were before (and forgets a recorded signal).
+    """
+    previous = {}
+    try:
+        for signum in (*SIGNALS, signal.SIGALRM):
+            previous[signum] = signal.signal(signum, _handler)
+    except ValueError:  # not the main thread: signals are not ours to handle
+        pass
+
+    def restore() -> None:
+        global _pending
+        if previous:
+            signal.setitimer(signal.ITIMER_REAL, 0.0)
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+        _pending = None
+
+    return restore
+
+
+def check() -> None:
+    """Raise `Interrupted` if a signal came and was held back.
+
+    Raises
+    ------
+    Interrupted
+        For the recorded signal.
+    """
+    if _pending is not None:
+        raise Interrupted(_pending)
+
+
+@contextmanager
+def deferred() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM off for the block; one that came is raised on leaving it.
+
+    Yields
+    ------
+    None
+        Inside the block no handler runs.
+    """
+    try:
+        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
+    except (AttributeError, OSError, ValueError):  # no POSIX signal masks here
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
