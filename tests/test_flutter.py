@@ -74,7 +74,7 @@ def test_flutter_command_json(tmp_path, capsys, sweep):
 
     path = write_model(goland_with_strips(), tmp_path)
     argv = ["flutter", str(path), "--component", "wing", "--clamped", "--density", "1.02",
-            "--speeds", "5:400:40", "--json"]  # fmt: skip
+            "--altitude", "0", "--speeds", "5:330:40", "--json"]  # fmt: skip
     assert main(argv) == 0
     document = json.loads(capsys.readouterr().out)
     # the same flutter speed as the library's sweep (refined by bisection either way)
@@ -131,7 +131,7 @@ def test_free_sweep_command_writes_v_g_and_v_f_data(tmp_path, capsys):
         (["--out", "sweep.txt"], ".nc"),
         (["--lqr"], "add --free"),
         (["--free", "--density", "0.5"], "--density"),
-        (["--free", "--lqr", "--lqr-q", "inf"], "finite"),
+        (["--free", "--lqr", "--lqr-q", "inf"], "outside"),
     ],
 )
 def test_flutter_command_rejects_misplaced_options(argv, needle, capsys):
@@ -155,8 +155,78 @@ def test_stability_dataset_g_is_the_flutter_sweeps_own(sweep):
 
 
 def test_free_sweep_reports_an_lqr_failure_as_such(capsys):
-    argv = ["flutter", "twinjet", "--free", "--lqr", "--lqr-q", "1e-300", "--lqr-r",
-            "1e300,1e300,1e300,1e300", "--speeds", "240:250:2"]  # fmt: skip
+    argv = ["flutter", "twinjet", "--free", "--lqr", "--lqr-q", "1e-12", "--lqr-r",
+            "1e12,1e12,1e12,1e12", "--speeds", "240:250:2"]  # fmt: skip
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert "--lqr-q/--lqr-r: no LQR gain" in err and len(err.strip().splitlines()) == 1
+
+
+def test_free_sweep_keeps_the_speeds_that_trim_and_reports_the_gap(tmp_path, capsys):
+    import xarray as xr
+
+    from flexloads.dynamics.linearize import linearize
+    from flexloads.dynamics.trim import TrimCondition, trim
+    from flexloads.model import load_model
+
+    # 60 m/s at 7620 m is below what the twin-jet can trim (F_z stays at 3 % of the weight).
+    path = tmp_path / "gap.nc"
+    argv = ["flutter", "twinjet", "--free", "--speeds", "60:90:2", "--json", "--out", str(path)]
+    assert main(argv) == 0, capsys.readouterr().err
+    document = json.loads(capsys.readouterr().out)
+    assert [gap["airspeed_m_s"] for gap in document["untrimmed"]] == [60.0]
+    assert "did not converge" in document["untrimmed"][0]["reason"]
+    assert document["largest_real_part"][0] is None
+    assert all(f is None for f in document["frequency_hz"][0])
+    data = xr.open_dataset(path)
+    assert np.isnan(data.sigma.values[0]).all()
+    assert np.atleast_1d(data.attrs["untrimmed_m_s"]).tolist() == [60.0]
+    # the speed that trims is kept, with the eigenvalues of its own trim
+    model = build_flight_model(load_model("twinjet"))
+    direct = np.linalg.eigvals(linearize(model, trim(model, TrimCondition(90.0, 7620.0))).A)
+    lam = data.sigma.values[1] + 1j * data.omega.values[1]
+    np.testing.assert_allclose(np.sort_complex(lam), np.sort_complex(direct),
+                               atol=1e-8 * np.abs(direct).max())  # fmt: skip
+    # no speed at all trims: no answer there, exit 1, one line
+    assert main(["flutter", "twinjet", "--free", "--speeds", "30:60:2"]) == 1
+    err = capsys.readouterr().err
+    assert "no trim at 30, 60 m/s" in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["flutter", "--speeds", "5:1e30:80"], "Mach"),  # was divergence at 7.4e17 m/s
+        (["flutter", "--speeds", "5:400:80"], "Mach 1.29 at 7620 m"),
+        (["flutter", "--altitude", "0", "--speeds", "5:341:80"], "Mach 1 at 0 m"),
+        (["flutter", "--speeds", "5:300:100000"], "COUNT must be from 2 to 2000"),
+        (["flutter", "--speeds", "5:300:1"], "COUNT"),
+        (["flutter", "--speeds", "0:300:10"], "MIN must be positive"),
+        (["flutter", "--speeds", "300:5:10"], "MAX must exceed MIN"),
+        (["flutter", "--speeds", "5:nan:10"], "MAX"),
+        (["divergence", "--density", "1e30"], "--density"),  # was V_D = 0.0 m/s
+        (["divergence", "--density", "0"], "--density"),
+        (["flutter", "--density", "1.6"], "outside (0, 1.5] kg/m³"),
+    ],
+)
+def test_sweep_ranges_are_refused_before_any_work(argv, needle, capsys):
+    # The model does not exist: the option is refused before the model is even read.
+    assert main([argv[0], "no_such_model.toml", *argv[1:]]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and len(err.strip().splitlines()) == 1
+
+
+def test_divergence_beyond_mach_1_is_none_below_mach_1(capsys):
+    # The restrained twin-jet's K x = μ A x has a real root at 17.8 km/s: no answer of strips.
+    assert main(["divergence", "twinjet", "--json"]) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert document["speed_m_s"] is None and document["result"] == "none below Mach 1"
+    assert main(["divergence", "twinjet"]) == 0
+    assert "No divergence for the restrained aircraft below Mach 1" in capsys.readouterr().out
+    # below Mach 1 a number, Mach given: e.a 1 m aft at sea level diverges at 202 m/s
+    assert main(["divergence", "twinjet", "--ea-offset", "1.0", "--altitude", "0", "--json"]) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert document["result"] == "found" and 0 < document["mach"] < 1
+    assert document["speed_m_s"] == pytest.approx(
+        np.sqrt(2 * document["dynamic_pressure_pa"] / document["density_kg_m3"]), rel=1e-12
+    )

@@ -36,8 +36,14 @@ from flexloads.dynamics.linearize import (
     reduce_linear_model,
     strip_delays_along_path,
 )
-from flexloads.dynamics.stability import free_aircraft_sweep, neutral_roots
-from flexloads.dynamics.trim import DEFAULT_FREE, TrimCondition, TrimError, trim
+from flexloads.dynamics.stability import (
+    damping_ratio,
+    free_aircraft_sweep,
+    neutral_roots,
+    real_roots,
+    root_scale,
+)
+from flexloads.dynamics.trim import DEFAULT_FREE, MACH_LIMIT, TrimCondition, TrimError, trim
 from flexloads.files import write_npz
 from flexloads.model import ModelError
 from flexloads.modes import reduce_model, solve_modes
@@ -47,6 +53,15 @@ from flexloads.results import (
     state_names,
     write_netcdf,
 )
+
+MAX_SWEEP_SPEEDS = 2000
+"""Most airspeeds in one ``flutter --speeds`` sweep: each costs an eigen-solution (the
+restrained twin-jet: 64 roots, ~15 ms) or, with ``--free``, a trim and a linearization (~0.5 s):
+2000 free speeds are a quarter of an hour."""
+
+MAX_DENSITY = 1.5
+"""Largest ``--density`` accepted (kg/m³): ISA is 1.225 at sea level and 1.35 at −1 km;
+1.5 is a very cold, dense day with a margin."""
 
 
 def register(sub: Any) -> None:
@@ -106,7 +121,12 @@ def register(sub: Any) -> None:
         "--out, writes the V-g and V-f data to FILE.nc.",
     )
     _add_aeroelastic_arguments(flutter)
-    flutter.add_argument("--speeds", default="5:400:80", help="MIN:MAX:COUNT m/s (5:400:80)")
+    flutter.add_argument(
+        "--speeds",
+        metavar="MIN:MAX:COUNT",
+        help=f"airspeeds of the sweep, m/s TAS: 0 < MIN < MAX below Mach 1 at --altitude, "
+        f"2 <= COUNT <= {MAX_SWEEP_SPEEDS} (default 5 m/s to Mach 0.95, 80 speeds)",
+    )
     flutter.add_argument(
         "--free",
         action="store_true",
@@ -151,7 +171,13 @@ def _add_aeroelastic_arguments(parser: argparse.ArgumentParser) -> None:
     add_model_argument(parser)
     parser.add_argument("--component", help="component to clamp at its root (with --clamped)")
     parser.add_argument("--clamped", action="store_true", help="clamp --component at its root")
-    parser.add_argument("--density", type=float, help="air density, kg/m³")
+    parser.add_argument(
+        "--density",
+        type=float,
+        metavar="KG_M3",
+        help=f"air density, in (0, {MAX_DENSITY:g}] kg/m³ (default ISA at --altitude; the "
+        "speed of sound, for Mach 1, is ISA's at --altitude either way)",
+    )
     add_altitude_argument(parser)
     add_ea_offset_argument(parser)
 
@@ -236,44 +262,90 @@ def _run_trim(args: argparse.Namespace) -> int:
     return 0
 
 
+def _speed_of_sound(args: argparse.Namespace) -> float:
+    # Mach 1 at --altitude (ISA), for --density given or not: the limit of strip theory.
+    return isa(args.altitude).speed_of_sound
+
+
+def _density_of(args: argparse.Namespace) -> float:
+    # --density, checked before any work, or ISA's at --altitude.
+    if args.density is None:
+        return isa(args.altitude).density
+    if not 0 < args.density <= MAX_DENSITY:  # NaN fails too
+        raise ModelError("command line", "--density", f"{args.density:g} is outside "
+                         f"(0, {MAX_DENSITY:g}] kg/m³ (ISA sea level: 1.225)")  # fmt: skip
+    return args.density
+
+
+def _sweep_speeds(args: argparse.Namespace) -> np.ndarray:
+    # --speeds, checked before any work: MIN:MAX:COUNT, 0 < MIN < MAX < Mach 1 at --altitude
+    # (the limit trim and gust apply, flexloads.dynamics.trim.MACH_LIMIT), 2 <= COUNT <= max.
+    sound = _speed_of_sound(args)
+    limit = MACH_LIMIT * sound
+    if args.speeds is None:
+        return np.linspace(5.0, 0.95 * limit, 80)
+    try:
+        low, high, count = args.speeds.split(":")
+        low, high, count = float(low), float(high), int(count)
+    except ValueError:
+        raise ModelError("command line", "--speeds", f"{args.speeds!r}: give MIN:MAX:COUNT, "
+                         "e.g. 5:300:80") from None  # fmt: skip
+    if not (np.isfinite(low) and low > 0):
+        raise ModelError("command line", "--speeds", f"MIN must be positive, got {low:g} m/s")
+    if not (np.isfinite(high) and high > low):
+        raise ModelError("command line", "--speeds", f"MAX must exceed MIN, got {high:g} m/s")
+    if high >= limit:
+        raise ModelError("command line", "--speeds", f"MAX {high:g} m/s is Mach "
+                         f"{high / sound:.3g} at {args.altitude:g} m: strip theory here is for "
+                         f"Mach < {MACH_LIMIT:g} ({limit:.1f} m/s)")  # fmt: skip
+    if not 2 <= count <= MAX_SWEEP_SPEEDS:
+        raise ModelError("command line", "--speeds", f"COUNT must be from 2 to "
+                         f"{MAX_SWEEP_SPEEDS}, got {count}")  # fmt: skip
+    return np.linspace(low, high, count)
+
+
 def _run_divergence(args: argparse.Namespace) -> int:
+    density, sound = _density_of(args), _speed_of_sound(args)
     model = load_flight_model(args)
     if args.component and args.component not in [c.name for c in model.aircraft.components]:
         raise ModelError("command line", "--component", f"no component {args.component!r}")
-    density = args.density if args.density is not None else isa(args.altitude).density
     result = divergence(model, density, args.component)
+    # Past Mach 1 the quasi-steady strips say nothing: a speed there is no answer.
+    found = np.isfinite(result.speed) and result.speed < MACH_LIMIT * sound
+    beyond = np.isfinite(result.speed) and not found
     document = {
-        "dynamic_pressure_pa": None
-        if np.isinf(result.dynamic_pressure)
-        else result.dynamic_pressure,
-        "speed_m_s": None if np.isinf(result.speed) else result.speed,
+        "dynamic_pressure_pa": result.dynamic_pressure if found else None,
+        "speed_m_s": result.speed if found else None,
+        "mach": result.speed / sound if found else None,
+        "result": "found" if found else "none below Mach 1" if beyond else "none",
         "density_kg_m3": density,
+        "speed_of_sound_m_s": sound,
         "component": args.component,
     }
     if args.json:
         print(json.dumps(document, indent=2))
         return 0
     where = f"{args.component} clamped at its root" if args.component else "restrained aircraft"
-    if document["dynamic_pressure_pa"] is None:
-        print(f"No divergence for the {where}.")
+    if not found:
+        below = f" below Mach 1 ({MACH_LIMIT * sound:.1f} m/s at {args.altitude:g} m)"
+        print(f"No divergence for the {where}{below if beyond else ''}.")
     else:
         print(f"Divergence of the {where}: q_D = {result.dynamic_pressure / 1e3:.3f} kPa, "
-              f"V_D = {result.speed:.1f} m/s at {density:.4f} kg/m³")  # fmt: skip
+              f"V_D = {result.speed:.1f} m/s (Mach {result.speed / sound:.3f}) at "
+              f"{density:.4f} kg/m³")  # fmt: skip
     return 0
 
 
+def _gap_text(failed: tuple[tuple[float, str], ...]) -> str:
+    speeds = ", ".join(f"{V:g}" for V, _ in failed)
+    return f"no trim at {speeds} m/s ({failed[0][1]})"
+
+
 def _run_flutter(args: argparse.Namespace) -> int:
+    speeds, density = _sweep_speeds(args), _density_of(args)
     model = load_flight_model(args)
     if args.component and args.component not in [c.name for c in model.aircraft.components]:
         raise ModelError("command line", "--component", f"no component {args.component!r}")
-    try:
-        low, high, count = args.speeds.split(":")
-        low, high, count = float(low), float(high), int(count)
-        if not (np.isfinite(low) and np.isfinite(high) and 0 < low < high and count >= 2):
-            raise ValueError
-        speeds = np.linspace(low, high, count)
-    except ValueError:
-        raise ModelError("command line", "--speeds", "give MIN:MAX:COUNT, 0 < MIN < MAX") from None
     if args.free:
         if args.component:
             raise ModelError("command line", "--free", "is the whole aircraft: no --component")
@@ -284,30 +356,39 @@ def _run_flutter(args: argparse.Namespace) -> int:
                                        lqr_controls=tuple(np.diag(R)))  # fmt: skip
         except LQRError as exc:
             raise ModelError("command line", "--lqr-q/--lqr-r", str(exc)) from None
-        except (TrimError, ValueError) as exc:
-            raise ModelError("command line", "--speeds", f"cannot trim there: {exc}") from None
+        if len(free.failed) == len(speeds):  # good input, no answer anywhere: exit 1
+            raise TrimError(f"--speeds: {_gap_text(free.failed)}")
+        rows = free.trimmed
         document = {
             "free_aircraft": True,
             "closed_loop": args.lqr,
             "unstable_from_m_s": free.unstable_from,
+            "undamped_at_m_s": list(free.undamped_at),
+            "untrimmed": [{"airspeed_m_s": V, "reason": why} for V, why in free.failed],
             "airspeed_m_s": free.airspeed.tolist(),
-            "largest_real_part": [_largest_real_part(row) for row in free.eigenvalues],
-            "frequency_hz": free.frequency_hz.tolist(),
-            "damping_ratio": [[finite_or_none(z) for z in row] for row in free.damping_ratio],
-            "g": [[finite_or_none(g) for g in row] for row in free.g],
-            "out": _write_sweep(args, free.airspeed, free.eigenvalues, model, "free aircraft"),
-        }
+            "largest_real_part": [_largest_real_part(row) if ok else None
+                                  for row, ok in zip(free.eigenvalues, rows, strict=True)],
+            "frequency_hz": _json_rows(free.frequency_hz),
+            "damping_ratio": _json_rows(free.damping_ratio),
+            "g": _json_rows(free.g),
+            "out": _write_sweep(args, free.airspeed, free.eigenvalues, model, "free aircraft",
+                                failed=free.failed),
+        }  # fmt: skip
         if args.json:
             print(json.dumps(document))
         else:
             loop = "closed loop (LQR)" if args.lqr else "open loop"
             found = free.unstable_from
             text = "stable over the sweep" if found is None else f"unstable from {found:g} m/s"
+            if free.failed:
+                text += f"; {_gap_text(free.failed)}"
             print(f"Trimmed aircraft, {loop}, {speeds[0]:g}-{speeds[-1]:g} m/s: {text}")
+            if free.undamped_at:
+                print(f"  undamped (neutral, not unstable) roots at {len(free.undamped_at)} "
+                      f"speeds, from {free.undamped_at[0]:g} m/s")  # fmt: skip
             if document["out"]:
                 print(f"V-g and V-f data written to {document['out']}")
         return 0
-    density = args.density if args.density is not None else isa(args.altitude).density
     sweep = stability_sweep(aeroelastic_matrices(model, args.component), speeds, density)
     document = {
         "component": args.component,
@@ -315,8 +396,10 @@ def _run_flutter(args: argparse.Namespace) -> int:
         "flutter_speed_m_s": sweep.flutter_speed,
         "flutter_frequency_hz": sweep.flutter_frequency_hz,
         "divergence_speed_m_s": sweep.divergence_speed,
+        "undamped_at_m_s": sweep.undamped_at.tolist(),
         "airspeed_m_s": sweep.airspeed.tolist(),
-        "damping": [[finite_or_none(g) for g in row] for row in sweep.damping],
+        "damping": _json_rows(sweep.damping),
+        "damping_ratio": _json_rows(sweep.damping_ratio),
         "frequency_hz": sweep.frequency_hz.tolist(),
         "out": _write_sweep(args, sweep.airspeed, sweep.eigenvalues, model,
                             f"{args.component} clamped" if args.component else "restrained"),
@@ -331,9 +414,18 @@ def _run_flutter(args: argparse.Namespace) -> int:
         if label == "flutter" and value is not None:
             text += f" at {sweep.flutter_frequency_hz:.2f} Hz"
         print(f"  {label:<11} {text}")
+    if sweep.undamped_at.size:
+        print(f"  {'undamped':<11} roots neutral within round-off (no structural or "
+              f"aerodynamic damping) at {sweep.undamped_at.size} of {speeds.size} speeds: "
+              "not flutter")  # fmt: skip
     if document["out"]:
         print(f"V-g and V-f data written to {document['out']}")
     return 0
+
+
+def _json_rows(values: np.ndarray) -> list[list[float | None]]:
+    # JSON has no NaN or inf: None there (real roots' g, zero roots' ζ, untrimmed speeds).
+    return [[finite_or_none(v) for v in row] for row in values]
 
 
 def _run_linearize(args: argparse.Namespace) -> int:
@@ -413,10 +505,13 @@ def _run_linearize(args: argparse.Namespace) -> int:
 
 
 def _roots_summary(A: np.ndarray, count: int = 5) -> dict:
+    # The one convention of flexloads.dynamics.stability: zero roots by its tolerance, the
+    # oscillatory ones those not real within it, ζ = −σ/|λ|.
     roots = np.linalg.eigvals(A)
-    zero = neutral_roots(roots)
-    oscillatory = roots[(roots.imag > 1e-6) & ~zero]
-    zeta = -oscillatory.real / np.abs(oscillatory)
+    scale = root_scale(roots)
+    zero = neutral_roots(roots, scale)
+    oscillatory = roots[(roots.imag > 0) & ~real_roots(roots, scale)]
+    zeta = damping_ratio(oscillatory, scale)
     order = np.argsort(zeta)[:count]
     return {
         "largest_real_part": float(roots[~zero].real.max()),
@@ -437,6 +532,7 @@ def _write_sweep(
     eigenvalues: np.ndarray,
     model: FlightModel,
     what: str,
+    failed: tuple[tuple[float, str], ...] = (),
 ) -> str | None:
     if not args.out:
         return None
@@ -453,10 +549,13 @@ def _write_sweep(
         if args.lqr:
             Q, R = lqr_weights_of(args, 6)
             attrs |= {"lqr_q_rigid": float(Q[0, 0]), "lqr_r": np.diag(R).tolist()}
+    if failed:  # the gap: NaN rows in the data, the speeds and reasons here
+        attrs["untrimmed_m_s"] = [V for V, _ in failed]
+        attrs["untrimmed_reasons"] = " | ".join(f"{V:g} m/s: {why}" for V, why in failed)
     return str(write_netcdf(stability_dataset(airspeed, eigenvalues, attrs), args.out))
 
 
 def _largest_real_part(roots: np.ndarray) -> float:
-    # Of the roots that are not neutral (position and heading, |λ| ≈ 0).
+    # Of the roots that are not zero (position and heading, |λ| ≈ 0).
     neutral = neutral_roots(roots)
     return float(roots[~neutral].real.max())
