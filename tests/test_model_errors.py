@@ -290,7 +290,7 @@ BAD_MODELS: list[tuple[str, Callable[[dict[str, Any]], None], tuple[str, ...]]] 
     (
         "negative_point_mass",
         _set(_engine, "mass", -50.0),
-        ("point_masses[engine].mass", "greater than 0"),
+        ("point_masses[engine].mass", "greater than or equal to"),
     ),
     (
         "negative_rotary_inertia",
@@ -652,6 +652,82 @@ def test_component_name_with_a_line_break_still_gives_one_line(
     assert main(["mass", str(path)]) == 2
     fragments = ("components[left wing].length", "greater than or equal")
     _assert_one_error_line(capsys.readouterr().err, path, fragments)
+
+
+def _entry(table: str, name: str | None, *keys: str | int):
+    """A mutation setting one number of a bundled model, and where the error must point."""
+
+    def mutate(data: dict[str, Any], value: float) -> None:
+        node: Any = data if table == "" else data[table]
+        if name is not None:
+            node = next(item for item in node if item.get("name") == name)
+        *path, last = keys
+        for key in path:
+            node = node[key]
+        if isinstance(node.get(last) if isinstance(node, dict) else None, list):
+            node[last][min(3, len(node[last]) - 1)] = value  # one entry of a column
+        else:
+            node[last] = value
+
+    where = f"{table}[{name}]" if name is not None else table
+    return mutate, (where, next(k for k in reversed(keys) if isinstance(k, str)))
+
+
+# (model, mutation): every number a user may type wrong, on each kind of table.
+EXTREME_KEYS = [
+    ("twinjet", _entry("components", "right_wing", "sections", "cg_offset")),
+    ("twinjet", _entry("components", "right_wing", "sections", "cg_offset_normal")),
+    ("twinjet", _entry("components", "right_wing", "sections", "ea_offset")),
+    ("twinjet", _entry("components", "right_wing", "sections", "mass")),
+    ("twinjet", _entry("components", "right_wing", "sections", "inertia_span")),
+    ("twinjet", _entry("components", "right_wing", "sections", "EI")),
+    ("twinjet", _entry("components", "fin", "sections", "GJ")),
+    ("twinjet", _entry("components", "aft_fuselage", "sections", "EI_lateral")),
+    ("twinjet", _entry("components", "right_tail", "sections", "k")),
+    ("twinjet", _entry("components", "right_wing", "strips", "chord")),
+    ("twinjet", _entry("components", "right_wing", "strips", "ac_offset")),
+    ("twinjet", _entry("components", "right_wing", "strips", "lift_slope")),
+    ("twinjet", _entry("components", "right_wing", "length")),
+    ("twinjet", _entry("components", "right_wing", "sweep_deg")),
+    ("twinjet", _entry("components", "left_wing", "origin", 1)),
+    ("twinjet", _entry("point_masses", "right_engine", "mass")),
+    ("twinjet", _entry("point_masses", "right_engine", "position", 2)),
+    ("twinjet", _entry("engines", "right_engine", "max_thrust")),
+    ("twinjet", _entry("controls", "elevator", "limit_deg")),
+    ("twinjet", _entry("controls", "elevator", "surfaces", 0, "dcl")),
+    ("twinjet", _entry("damping", None, "ratio")),
+    ("cantilever", _entry("components", "wing", "sections", "mass")),
+    ("cantilever", _entry("components", "wing", "sections", "inertia_span")),
+    ("cantilever", _entry("components", "wing", "sections", "EI")),
+    ("cantilever", _entry("components", "wing", "sections", "GJ")),
+    ("cantilever", _entry("components", "wing", "sections", "cg_offset")),
+    ("cantilever", _entry("components", "wing", "length")),
+]
+
+
+@pytest.mark.parametrize("value", [1e20, -1e20, 1e-30, math.nan])
+@pytest.mark.parametrize(
+    ("model", "mutation"),
+    [pytest.param(m, x, id=f"{m}-{x[1][0]}.{x[1][1]}") for m, x in EXTREME_KEYS],
+)
+def test_extreme_value_is_refused_at_its_own_key(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], model: str, mutation, value: float
+) -> None:
+    # Issue 9: right_wing.sections.cg_offset = 1e20 was blamed on aft_fuselage, a
+    # cantilever of mass 1e20 on "no mass to move rigidly".
+    from flexloads.model.loading import read_toml, resolve_model_path
+
+    mutate, (where, key) = mutation
+    data = read_toml(resolve_model_path(model))
+    data.setdefault("damping", {"kind": "modal", "ratio": 0.02})
+    mutate(data, value)
+    path = write_model(data, tmp_path)
+    status = main(["modes", str(path), "--count", "3"])
+    err = capsys.readouterr().err
+    if status == 0 and value == 1e-30:
+        return  # a tiny number is a harmless one here (an offset of 1e-30 m)
+    assert status == 2, f"{where}.{key} = {value}: exit {status}"
+    _assert_one_error_line(err, path, (where, key))
 
 
 @pytest.mark.parametrize("count", [21, 24, 30])

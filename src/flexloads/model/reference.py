@@ -12,7 +12,21 @@ import typing
 from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 
-from flexloads.model.schema import Aircraft, Component, Damping, PointMass, Sections
+from flexloads.model.schema import (
+    LARGEST,
+    LARGEST_INERTIA,
+    LARGEST_LENGTH,
+    SMALLEST_INERTIA,
+    Aircraft,
+    Component,
+    Control,
+    ControlSurface,
+    Damping,
+    Engine,
+    PointMass,
+    Sections,
+    Strips,
+)
 
 _TABLES: list[tuple[str, type[BaseModel], str]] = [
     ("Top level", Aircraft, ""),
@@ -25,10 +39,18 @@ _TABLES: list[tuple[str, type[BaseModel], str]] = [
         "Columns of the section table: an array with one entry per section, or one "
         "number for every section.",
     ),
+    (
+        "[components.strips]",
+        Strips,
+        "Columns of the strip table, as those of the section table.",
+    ),
     ("[[point_masses]]", PointMass, ""),
+    ("[[controls]]", Control, ""),
+    ("[[controls.surfaces]]", ControlSurface, ""),
+    ("[[engines]]", Engine, ""),
 ]
 
-_HEADER = """# Model file reference
+_HEADER = f"""# Model file reference
 
 A flexloads model is a TOML file. This page is generated from the schema
 (`python -m flexloads.model.reference > docs/model-file.md`); units are in parentheses.
@@ -37,6 +59,17 @@ A key that is not listed here is an error, as is a missing required key, a wrong
 negative mass or stiffness, columns of different lengths, stations out of order, an unknown
 parent, a cycle in the component tree, or a non-finite number: each is reported in one line
 naming the file, the key and the problem, with exit status 2.
+
+Every number has a range, given in the tables below: far beyond any aircraft, so that a
+value outside it (a unit error, a slip of the exponent) is refused at its own key before
+it can make a matrix singular and be blamed on another. Beyond the ranges listed:
+positions (`origin`, `position`) lie within ±{LARGEST_LENGTH:g} m of O_f; the c.g. and e.a
+offsets of a section lie no farther from the r.a than the beam is long; the a.c. of a
+strip lies within a chord of the r.a; stations lie within the beam; a beam has at most as
+many shape functions of each kind as it has sections (more leave a shape with no strain
+energy, a mode at 0 Hz, and so does any beam shape the sections cannot resolve, found when
+the structure is built); no number exceeds {LARGEST:g} in magnitude, and none may be
+`nan` or `inf`. "x or 0" means: 0, or a magnitude of at least x.
 
 See `src/flexloads/examples/cantilever.toml` for a complete small example.
 """
@@ -87,6 +120,38 @@ def _default(field: FieldInfo) -> str:
     return str(value)
 
 
+def _range(model: type[BaseModel], name: str, field: FieldInfo) -> str:
+    # Column limits of a table, or the pydantic bounds of a plain field.
+    limits = getattr(model, "_limits", None)
+    if isinstance(limits, dict) and name != "station":
+        if issubclass(model, Sections) and name not in limits:
+            return "within the beam's length of the r.a"
+        if issubclass(model, Strips) and name == "ac_offset":
+            return "within a chord of the r.a"
+        low, high = limits.get(name, (-LARGEST_LENGTH, LARGEST_LENGTH))
+        sign = getattr(model, "_signs", {}).get(name)
+        text = f"{'(' if sign == 'positive' and low == 0.0 else '['}{low:g}, {high:g}]"
+        smallest = getattr(model, "_smallest", {}).get(name)
+        return f"{text}, {smallest:g} or 0" if smallest else text
+    if name in ("origin", "position"):
+        return f"each within ±{LARGEST_LENGTH:g}"
+    if model is PointMass and name == "inertia":
+        return f"each in [0, {LARGEST_INERTIA:g}], {SMALLEST_INERTIA:g} or 0"
+    if model is ControlSurface and name == "stations":
+        return "within the beam"
+    low = high = ""
+    for item in field.metadata:
+        for attr, symbol in (("ge", "["), ("gt", "(")):
+            if hasattr(item, attr):
+                low = f"{symbol}{getattr(item, attr):g}"
+        for attr, symbol in (("le", "]"), ("lt", ")")):
+            if hasattr(item, attr):
+                high = f"{getattr(item, attr):g}{symbol}"
+    if not (low or high):
+        return ""
+    return f"{low or '(−∞'}, {high or '∞)'}"
+
+
 def render() -> str:
     """The reference page as Markdown.
 
@@ -100,12 +165,15 @@ def render() -> str:
         lines.append(f"## `{title}`\n")
         if note:
             lines.append(note + "\n")
-        lines.append("| key | type | default | meaning |")
-        lines.append("|---|---|---|---|")
+        lines.append("| key | type | default | range | meaning |")
+        lines.append("|---|---|---|---|---|")
         for name, field in model.model_fields.items():
             description = (field.description or "").replace("|", "\\|")
             type_name = _type_name(field.annotation)
-            lines.append(f"| `{name}` | {type_name} | {_default(field)} | {description} |")
+            bounds = _range(model, name, field)
+            lines.append(
+                f"| `{name}` | {type_name} | {_default(field)} | {bounds} | {description} |"
+            )
         lines.append("")
     return "\n".join(lines)
 

@@ -20,6 +20,16 @@ ComponentKind = Literal["fuselage", "wing", "horizontal_tail", "vertical_tail"]
 # and small enough that M(0) and K (sums of m·x², EI·κ²) cannot overflow.
 LARGEST = 1e20
 
+# Physical ranges (docs/model-file.md, "Ranges"): far beyond any aircraft, so that a value
+# outside is a typing or unit error, refused at its own key before it can make a matrix
+# singular and be blamed on another one.
+LARGEST_LENGTH = 1e3  # m: lengths, stations, positions, offsets, chords
+LARGEST_MASS = 1e7  # kg: a section or a point mass (an A380 weighs 5.8e5 kg)
+SMALLEST_MASS = 1e-6  # kg: a non-zero mass below a milligram is a unit error
+LARGEST_INERTIA = 1e10  # kg·m²: a section's or a point mass's rotary inertia
+SMALLEST_INERTIA = 1e-12  # kg·m²: the smallest non-zero rotary inertia
+STIFFNESS_RANGE = (1e-3, 1e16)  # N·m²: EI, EI_lateral, GJ (a steel ruler: ~1 N·m²)
+
 
 def _number(value: object, what: str = "value") -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
@@ -49,8 +59,19 @@ def _vector3(value: object) -> tuple[float, float, float]:
     return (x, y, z)
 
 
+def _position(value: object) -> tuple[float, float, float]:
+    vector = _vector3(value)
+    for i, v in enumerate(vector):
+        if abs(v) > LARGEST_LENGTH:
+            raise ValueError(
+                f"entry {i} = {v:g} m lies beyond ±{LARGEST_LENGTH:g} m of the body axes' origin"
+            )
+    return vector
+
+
 Column = Annotated[float | tuple[float, ...], PlainValidator(_column)]
 Vector3 = Annotated[tuple[float, float, float], PlainValidator(_vector3)]
+Position = Annotated[tuple[float, float, float], PlainValidator(_position)]
 
 
 class _Frozen(BaseModel):
@@ -92,6 +113,9 @@ class _Table(_Frozen):
     """A table with one row per station along a beam; a column may be one number."""
 
     _signs: ClassVar[dict[str, str]] = {}
+    # Inclusive [lowest, highest] of each column, and the smallest non-zero magnitude.
+    _limits: ClassVar[dict[str, tuple[float, float]]] = {}
+    _smallest: ClassVar[dict[str, float]] = {}
 
     station: tuple[float, ...] = Field(
         description="Position of each row along the reference axis from the root (m), "
@@ -135,11 +159,20 @@ class _Table(_Frozen):
                     f"{name}: has {len(value)} entries but station has {n} (one per row)"
                 )
             sign = self._signs.get(name)
+            low, high = self._limits.get(name, (-LARGEST_LENGTH, LARGEST_LENGTH))
+            smallest = self._smallest.get(name, 0.0)
             for i, v in enumerate(value):
                 if sign == "positive" and not v > 0.0:
                     raise ValueError(f"{name}[{i}] = {v} must be positive")
                 if sign == "nonnegative" and v < 0.0:
                     raise ValueError(f"{name}[{i}] = {v} must not be negative")
+                if not low <= v <= high:
+                    raise ValueError(f"{name}[{i}] = {v:g} is out of range [{low:g}, {high:g}]")
+                if 0.0 < abs(v) < smallest:
+                    raise ValueError(
+                        f"{name}[{i}] = {v:g} is neither 0 nor at least {smallest:g} "
+                        "(a unit error?)"
+                    )
             updates[name] = value
         for name, value in updates.items():
             object.__setattr__(self, name, value)
@@ -182,6 +215,22 @@ class Sections(_Table):
         "EI": "positive",
         "EI_lateral": "positive",
         "GJ": "positive",
+    }
+    _limits: ClassVar[dict[str, tuple[float, float]]] = {
+        "mass": (0.0, LARGEST_MASS),
+        "inertia_span": (0.0, LARGEST_INERTIA),
+        "inertia_chord": (0.0, LARGEST_INERTIA),
+        "inertia_normal": (0.0, LARGEST_INERTIA),
+        "EI": STIFFNESS_RANGE,
+        "EI_lateral": STIFFNESS_RANGE,
+        "GJ": STIFFNESS_RANGE,
+        "k": (-STIFFNESS_RANGE[1], STIFFNESS_RANGE[1]),
+    }
+    _smallest: ClassVar[dict[str, float]] = {
+        "mass": SMALLEST_MASS,
+        "inertia_span": SMALLEST_INERTIA,
+        "inertia_chord": SMALLEST_INERTIA,
+        "inertia_normal": SMALLEST_INERTIA,
     }
 
     mass: Column = Field(description="Lumped mass of the section, at its c.g. (kg).")
@@ -246,6 +295,15 @@ class Strips(_Table):
         "cd0": "nonnegative",
         "cd_induced": "nonnegative",
     }
+    _limits: ClassVar[dict[str, tuple[float, float]]] = {
+        "width": (0.0, LARGEST_LENGTH),
+        "chord": (0.0, LARGEST_LENGTH),
+        "lift_slope": (0.0, 20.0),
+        "cl0": (-5.0, 5.0),
+        "cm_ac": (-2.0, 2.0),
+        "cd0": (0.0, 2.0),
+        "cd_induced": (0.0, 10.0),
+    }
 
     width: Column | None = Field(
         None,
@@ -270,6 +328,15 @@ class Strips(_Table):
         0.0, description="Induced-drag factor k_i in c_d = c_d0 + k_i·c_l² (-)."
     )
 
+    def _check_rows(self, columns: dict[str, tuple[float, ...]]) -> None:
+        chord, ac = columns["chord"], columns["ac_offset"]
+        for i in range(len(self.station)):
+            if abs(ac[i]) > chord[i]:
+                raise ValueError(
+                    f"ac_offset[{i}] = {ac[i]:g} lies more than a chord ({chord[i]:g} m) "
+                    "from the r.a"
+                )
+
 
 class Component(_Frozen):
     """One beam of the aircraft: fuselage, wing, horizontal or vertical tail."""
@@ -288,7 +355,7 @@ class Component(_Frozen):
         ge=0.0,
         description="Station on the parent's r.a whose section carries this beam's root (m).",
     )
-    origin: Vector3 = Field(
+    origin: Position = Field(
         description="Root of the r.a, O_i, in body axes (x forward, y starboard, z down) (m)."
     )
     axis: Direction = Field(
@@ -311,7 +378,9 @@ class Component(_Frozen):
     incidence_deg: float = Field(
         0.0, ge=-30.0, le=30.0, description="Incidence about the r.a, positive nose up (deg)."
     )
-    length: float = Field(ge=1e-6, description="Length of the r.a from root to tip (m).")
+    length: float = Field(
+        ge=1e-3, le=LARGEST_LENGTH, description="Length of the r.a from root to tip (m)."
+    )
     shape_functions: ShapeFunctionCounts | None = Field(
         None, description="Shape-function counts for this beam; default: the aircraft's."
     )
@@ -331,6 +400,13 @@ class Component(_Frozen):
                 f"sections.station[{len(self.sections.station) - 1}] = {last} lies beyond "
                 f"length = {self.length}"
             )
+        for name in ("cg_offset", "cg_offset_normal", "ea_offset", "ea_offset_normal"):
+            for i, v in enumerate(self.sections.column(name)):
+                if abs(v) > self.length:
+                    raise ValueError(
+                        f"sections.{name}[{i}] = {v:g} m lies farther from the r.a than the "
+                        f"beam is long ({self.length:g} m)"
+                    )
         if self.kind == "fuselage" and self.sections.EI_lateral is None:
             raise ValueError("sections.EI_lateral: required for a fuselage beam")
         if self.kind != "fuselage" and self.sections.EI_lateral is not None:
@@ -381,13 +457,16 @@ class PointMass(_Frozen):
     """A concentrated mass (engine, payload, fuel) rigidly carried by a section."""
 
     name: str = Field(min_length=1, description="Name of the mass.")
-    mass: float = Field(gt=0.0, description="Mass (kg).")
-    position: Vector3 = Field(description="Position of its c.g. in body axes (m).")
+    mass: float = Field(ge=SMALLEST_MASS, le=LARGEST_MASS, description="Mass (kg).")
+    position: Position = Field(description="Position of its c.g. in body axes (m).")
     component: str | None = Field(
         None, description="Component whose section carries it; none: the body axes O_f."
     )
     station: float = Field(
-        0.0, ge=0.0, description="Station on that component's r.a of the carrying section (m)."
+        0.0,
+        ge=0.0,
+        le=LARGEST_LENGTH,
+        description="Station on that component's r.a of the carrying section (m).",
     )
     inertia: Vector3 = Field(
         (0.0, 0.0, 0.0),
@@ -399,6 +478,11 @@ class PointMass(_Frozen):
         for axis, value in zip("xyz", self.inertia, strict=True):
             if value < 0.0:
                 raise ValueError(f"inertia: I{axis}{axis} = {value} must not be negative")
+            if value > LARGEST_INERTIA or 0.0 < value < SMALLEST_INERTIA:
+                raise ValueError(
+                    f"inertia: I{axis}{axis} = {value:g} is neither 0 nor in "
+                    f"[{SMALLEST_INERTIA:g}, {LARGEST_INERTIA:g}] kg·m²"
+                )
         return self
 
 
@@ -410,9 +494,16 @@ class ControlSurface(_Frozen):
         description="Span [from, to] along the r.a the surface covers (m); the strips whose "
         "station lies inside get the increments."
     )
-    dcl: float = Field(description="Lift-coefficient increment per radian of deflection (1/rad).")
+    dcl: float = Field(
+        ge=-20.0,
+        le=20.0,
+        description="Lift-coefficient increment per radian of deflection (1/rad).",
+    )
     dcm: float = Field(
-        0.0, description="Moment-coefficient increment about the a.c. per radian (1/rad)."
+        0.0,
+        ge=-10.0,
+        le=10.0,
+        description="Moment-coefficient increment about the a.c. per radian (1/rad).",
     )
     sign: float = Field(
         1.0, description="+1 or −1: how this side moves for a positive deflection (aileron)."
@@ -420,6 +511,8 @@ class ControlSurface(_Frozen):
 
     @model_validator(mode="after")
     def _check(self) -> ControlSurface:
+        if not 0.0 <= self.stations[0] <= LARGEST_LENGTH:
+            raise ValueError(f"stations: from = {self.stations[0]:g} must lie in the beam")
         if self.stations[0] > self.stations[1]:
             raise ValueError("stations: from must not exceed to")
         if self.sign not in (1.0, -1.0):
@@ -433,8 +526,8 @@ class Control(_Frozen):
     name: Literal["elevator", "aileron", "rudder"] = Field(
         description="Which control (one of each at most)."
     )
-    limit_deg: float = Field(25.0, gt=0.0, description="Deflection limit, ± (deg).")
-    rate_limit_deg_s: float = Field(60.0, gt=0.0, description="Rate limit, ± (deg/s).")
+    limit_deg: float = Field(25.0, gt=0.0, le=90.0, description="Deflection limit, ± (deg).")
+    rate_limit_deg_s: float = Field(60.0, gt=0.0, le=1000.0, description="Rate limit, ± (deg/s).")
     surfaces: tuple[ControlSurface, ...] = Field(min_length=1, description="Where it acts.")
 
 
@@ -442,17 +535,19 @@ class Engine(_Frozen):
     """Thrust along a thrust line: throttle × max_thrust."""
 
     name: str = Field(min_length=1, description="Name of the engine.")
-    position: Vector3 = Field(description="Point of the thrust line, body axes (m).")
+    position: Position = Field(description="Point of the thrust line, body axes (m).")
     direction: Vector3 = Field(
         (1.0, 0.0, 0.0), description="Direction of the thrust, body axes (normalized) (-)."
     )
     max_thrust: float = Field(
-        gt=0.0, description="Thrust at throttle 1 at the flight condition (N)."
+        gt=0.0, le=1e7, description="Thrust at throttle 1 at the flight condition (N)."
     )
     component: str | None = Field(
         None, description="Component whose section carries the engine; none: the body axes."
     )
-    station: float = Field(0.0, ge=0.0, description="Station of the carrying section (m).")
+    station: float = Field(
+        0.0, ge=0.0, le=LARGEST_LENGTH, description="Station of the carrying section (m)."
+    )
 
     @model_validator(mode="after")
     def _check(self) -> Engine:
@@ -469,7 +564,12 @@ class Damping(_Frozen):
         description="none; stiffness_proportional (C = beta·K); or modal (the same damping "
         "ratio in every elastic aircraft shape function).",
     )
-    beta: float = Field(0.0, ge=0.0, description="Stiffness-proportional coefficient (s).")
+    beta: float = Field(
+        0.0,
+        ge=0.0,
+        le=1.0,
+        description="Stiffness-proportional coefficient (s): a mode at ω gets the ratio βω/2.",
+    )
     ratio: float = Field(0.0, ge=0.0, lt=1.0, description="Modal damping ratio (-).")
 
 
