@@ -279,3 +279,31 @@ def test_turbulence_of_an_unstable_system_is_refused(twinjet_case):
         turbulence_dataset(model, result, oscillator, 1.0)
     # The twin-jet itself is open-loop stable but for its neutral position and heading.
     assert turbulence_dataset(model, result, linear, 1.0, omega=np.array([1.0])).psd.size
+
+
+def test_closed_loop_linear_gust_response_converges_to_the_nonlinear_one(twinjet_case):
+    # The LQR branch of the nonlinear integration (u = u0 − G (x − x0 − drift t), the
+    # README's `gust --method nonlinear`): the first-order closed loop differs from it by
+    # terms quadratic in the gust, so the relative difference halves with the amplitude.
+    model, result, linear, gain = twinjet_case
+    times = np.arange(0.0, 0.5, 0.002)
+    names = ("pitch", "pitch_rate", "plunge_velocity", "elevator", "throttle", "tip_deflection")
+    errors = {name: [] for name in names}
+    for amplitude in (4.0, 2.0, 1.0):
+        gust = OneMinusCosineGust(amplitude, 60.0, front=10.0)
+        direct, nonlinear = (fly_gust(model, result, linear, gust, times, method=method,
+                                      gain=gain) for method in ("direct", "nonlinear"))  # fmt: skip
+        assert nonlinear.attrs["control"] == "LQR"
+        for name in names:
+            reference = nonlinear[name].values
+            error = np.linalg.norm(reference - direct[name].values) / np.linalg.norm(reference)
+            errors[name].append(error)
+    for name, values in errors.items():
+        values = np.array(values)
+        np.testing.assert_allclose(values[:-1] / values[1:], 2.0, rtol=0.1, err_msg=name)
+    # At 1 m/s, measured: 1e-3 to 2e-3 for the motions; 0.04 for the elevator and 0.08 for
+    # the throttle, which a vertical gust moves mostly through the surge and the position
+    # along the path, themselves small to first order.
+    for name in ("pitch", "pitch_rate", "plunge_velocity", "tip_deflection"):
+        assert errors[name][-1] < 3e-3, name
+    assert errors["elevator"][-1] < 0.06 and errors["throttle"][-1] < 0.1
