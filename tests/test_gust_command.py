@@ -119,7 +119,7 @@ def test_lateral_gust_on_the_fin_moves_the_aircraft_laterally_only(capsys):
         (["flutter", "--density", "nan", "--speeds", "5:50:3"], "--density"),
         (["flutter", "--density", "-1", "--speeds", "5:50:3"], "--density"),
         (["trim", "--load-factor", "nan"], "--load-factor"),
-        (["trim", "--fix", "pitch=nan"], "pitch is outside"),
+        (["trim", "--fix", "pitch=nan"], "pitch: nan is outside"),
         (["gust", "--time", "inf"], "--time"),
         (["gust", "--gradient", "0"], "--gradient"),
         (["gust", "--duration", "-1"], "--duration"),

@@ -97,7 +97,7 @@ class Bounded:
             value = int(text) if self.integer else float(text)
         except ValueError:
             kind = "a whole number" if self.integer else "a number"
-            raise argparse.ArgumentTypeError(f"{text!r} is not {kind}") from None
+            raise argparse.ArgumentTypeError(f"{text!r} is not {kind} in {self.text}") from None
         above = value > self.low if self.low_open else value >= self.low
         below = value < self.high if self.high_open else value <= self.high
         if not (above and below):  # NaN fails both
@@ -164,6 +164,40 @@ MODE_COUNT = Bounded(1, 1000, integer=True)
 ASF_COUNT = Bounded(1, 1000, integer=True)  # and at most the model's elastic DOF (checked)
 FIX_ANGLE_LIMIT = 90.0  # deg, a trim angle held by --fix
 FIX_THROTTLE_LIMIT = 1.5  # the trim's own upper bound on the throttle (flexloads.dynamics.trim)
+
+
+def held_value(text: str) -> tuple[str, float]:
+    """An argparse ``type=`` for ``trim --fix NAME=VALUE``: a trim variable held at a value.
+
+    Parameters
+    ----------
+    text : str
+        ``NAME=VALUE``: an angle in deg within ±`FIX_ANGLE_LIMIT`, or the throttle as a
+        fraction from 0 to `FIX_THROTTLE_LIMIT`. Whether NAME is a trim variable is the
+        trim's to say (`flexloads.dynamics.trim.TrimCondition`).
+
+    Returns
+    -------
+    tuple of (str, float)
+        The name and the value.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        When it is not NAME=NUMBER or the number is out of range.
+    """
+    name, _, value = text.partition("=")
+    name = name.strip()
+    if name == "throttle":
+        limits = Bounded(0.0, FIX_THROTTLE_LIMIT)
+    else:
+        limits = Bounded(-FIX_ANGLE_LIMIT, FIX_ANGLE_LIMIT, "deg")
+    if not name or not value.strip():
+        raise argparse.ArgumentTypeError(f"{text!r} is not NAME=NUMBER")
+    try:
+        return name, limits(value.strip())
+    except argparse.ArgumentTypeError as exc:
+        raise argparse.ArgumentTypeError(f"{name}: {exc}") from None
 
 
 class CommandParser(argparse.ArgumentParser):

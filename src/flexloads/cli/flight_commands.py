@@ -24,6 +24,7 @@ from flexloads.cli.common import (
     add_lqr_arguments,
     add_model_argument,
     finite_or_none,
+    held_value,
     load_flight_model,
     lqr_gain_of,
     lqr_weights_of,
@@ -93,7 +94,7 @@ def register(sub: Any) -> None:
         "pitch,elevator,aileron,rudder,throttle,elastic; also bank)",
     )
     trim_cmd.add_argument(
-        "--fix", action="append", default=[], metavar="NAME=VALUE",
+        "--fix", action="append", default=[], metavar="NAME=VALUE", type=held_value,
         help=f"hold a variable at a value: angles in [-{FIX_ANGLE_LIMIT:g}, "
         f"{FIX_ANGLE_LIMIT:g}] deg, throttle in [0, {FIX_THROTTLE_LIMIT:g}]; repeatable",
     )  # fmt: skip
@@ -185,17 +186,8 @@ def _add_aeroelastic_arguments(parser: argparse.ArgumentParser) -> None:
 def _run_trim(args: argparse.Namespace) -> int:
     model = load_flight_model(args)
     fixed = {}
-    for item in args.fix:
-        name, _, value = item.partition("=")
-        try:
-            fixed[name.strip()] = float(value)
-        except ValueError:
-            raise ModelError("command line", "--fix", f"{item!r} is not NAME=NUMBER") from None
-        low, high = (0.0, FIX_THROTTLE_LIMIT) if name.strip() == "throttle" else (
-            -FIX_ANGLE_LIMIT, FIX_ANGLE_LIMIT)  # fmt: skip
-        if not low <= fixed[name.strip()] <= high:
-            raise ModelError("command line", "--fix", f"{item}: {name.strip()} is outside "
-                             f"[{low:g}, {high:g}]")  # fmt: skip
+    for name, value in args.fix:  # each checked when parsed (flexloads.cli.common.held_value)
+        fixed[name] = value
     free = DEFAULT_FREE if args.free is None else tuple(v.strip() for v in args.free.split(","))
     free = tuple(v for v in free if v not in fixed)
     try:
