@@ -245,3 +245,48 @@ def test_as_many_tail_shape_functions_as_sections_give_no_zero_mode():
     tail["shape_functions"] = {"bending": 20, "torsion": 2}
     modes = solve_modes(build_structure(parse_model(document)), count=4)
     assert modes.frequencies_hz[6] > 5.0  # the first W-B, 5.76 Hz
+
+
+def _many_beams(count, sections=20):
+    data = uniform_beam(sections=sections, bending=2, torsion=2)
+    beam = data["components"][0]
+    data["components"] = [{**beam, "name": f"w{i}", "origin": [float(i), 0.0, 0.0]}
+                          for i in range(count)]  # fmt: skip
+    return parse_model(data)
+
+
+def test_memory_estimate_bounds_the_measured_peak():
+    import tracemalloc
+
+    from flexloads.structure import estimate_memory, model_size
+
+    for aircraft in (_many_beams(40), parse_model(toy_aircraft())):
+        tracemalloc.start()
+        try:
+            structure = build_structure(aircraft)
+            solve_modes(structure, count=10)
+            peak = tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+        assert model_size(aircraft) == (len(structure.nodes.mass), structure.n_elastic)
+        estimate = estimate_memory(aircraft)
+        assert peak <= estimate <= 3.0 * peak
+
+
+def test_model_too_large_for_the_memory_is_refused_before_assembly(monkeypatch, capsys):
+    import flexloads.structure as structure_module
+    from flexloads.cli import main
+
+    needed = structure_module.estimate_memory(_many_beams(300))
+    monkeypatch.setattr(structure_module, "available_memory", lambda: int(1.5 * needed))
+    with pytest.raises(StructureError, match="GB available") as error:
+        build_structure(_many_beams(300))
+    assert error.value.field == "components"
+    # The twin-jet needs about 2.4 MB: refused with 4 MB available, by the CLI in one line.
+    monkeypatch.setattr(structure_module, "available_memory", lambda: 4_000_000)
+    assert main(["mass", "twinjet"]) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    assert err.startswith("flexloads: twinjet: components: 7 components, 154 mass nodes")
+    monkeypatch.setattr(structure_module, "available_memory", lambda: 5_000_000)
+    assert main(["mass", "twinjet"]) == 0

@@ -27,6 +27,7 @@ from flexloads.model.schema import (
     Sections,
     Strips,
 )
+from flexloads.structure import MEMORY_FRACTION
 
 _TABLES: list[tuple[str, type[BaseModel], str]] = [
     ("Top level", Aircraft, ""),
@@ -70,6 +71,14 @@ many shape functions of each kind as it has sections (more leave a shape with no
 energy, a mode at 0 Hz, and so does any beam shape the sections cannot resolve, found when
 the structure is built); no number exceeds {LARGEST:g} in magnitude, and none may be
 `nan` or `inf`. "x or 0" means: 0, or a magnitude of at least x.
+
+**Sizes.** The structure's memory grows as N·n, N the mass nodes (sections and point
+masses) and n the elastic coordinates: about 8·(48 N (6 + n) + 16 (6 + n)²) bytes at the
+peak of assembly and modes (`flexloads.structure.estimate_memory`). The bundled twin-jet
+(154 nodes, 32 coordinates) needs 2.4 MB; 100 beams of 20 sections with 2 + 2 shape
+functions 0.33 GB, 300 of them 3.0 GB, 1 000 of them 33 GB. A model whose estimate exceeds
+{MEMORY_FRACTION:.0%} of the memory available when it is built is refused before assembly,
+in one line naming its size, with exit status 2.
 
 See `src/flexloads/examples/cantilever.toml` for a complete small example.
 """

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,6 +16,10 @@ from flexloads.structure.inertia import Nodes, build_nodes, mass_matrix
 from flexloads.structure.stiffness import stiffness_matrix
 
 RIGID_NAMES = ("V_x", "V_y", "V_z", "Omega_x", "Omega_y", "Omega_z")
+
+# A structure may take at most this fraction of the memory available when it is built:
+# the modes, the flight model and the response need room of their own.
+MEMORY_FRACTION = 0.5
 
 
 class StructureError(ValueError):
@@ -182,6 +187,93 @@ def _check_stiffness(
         )
 
 
+def model_size(aircraft: Aircraft) -> tuple[int, int]:
+    """Mass nodes and elastic coordinates of a model, counted without assembling it.
+
+    Parameters
+    ----------
+    aircraft : Aircraft
+        A validated model.
+
+    Returns
+    -------
+    nodes : int
+        Number of mass nodes N (one per section, one per point mass).
+    elastic : int
+        Number of elastic coordinates n.
+    """
+    nodes = sum(len(c.sections.station) for c in aircraft.components)
+    nodes += len(aircraft.point_masses)
+    elastic = 0
+    for c in aircraft.components:
+        counts = aircraft.shape_function_counts(c)
+        elastic += counts.bending * (2 if c.kind == "fuselage" else 1) + counts.torsion
+    return nodes, elastic
+
+
+def estimate_memory(aircraft: Aircraft) -> int:
+    """Peak memory of building the structure and solving its modes, from its size alone.
+
+    The node kinematics Φ_n, Θ_n, the products that assemble M(0) and the reflection
+    y → −y of the modes are arrays of 3 N (6 + n) numbers (up to 13 of them at the peak),
+    the dense matrices and their eigen-solutions (6 + n)²: the memory grows as N·n, as the
+    square of the number of components. Measured with tracemalloc on the twin-jet, the
+    test aircraft and uniform-beam models of 10 to 160 components
+    (`tests/test_structure_invariants.py`), this estimate lies between 1.4 and 3 times the
+    peak.
+
+    Parameters
+    ----------
+    aircraft : Aircraft
+        A validated model.
+
+    Returns
+    -------
+    int
+        Bytes.
+    """
+    nodes, elastic = model_size(aircraft)
+    dof = 6 + elastic
+    return 8 * (16 * 3 * nodes * dof + 16 * dof * dof)
+
+
+def available_memory() -> int | None:
+    """Memory available to this process now, or None where it cannot be found.
+
+    Returns
+    -------
+    int or None
+        Bytes: ``MemAvailable`` of /proc/meminfo on Linux, else the free physical pages.
+    """
+    try:
+        with open("/proc/meminfo", encoding="ascii") as meminfo:
+            for line in meminfo:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return int(os.sysconf("SC_AVPHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
+    except (AttributeError, OSError, ValueError):
+        return None
+
+
+def _check_memory(aircraft: Aircraft) -> None:
+    # Refuse before allocating: a model too large would otherwise end in a MemoryError or
+    # the system's out-of-memory killer, after minutes of swapping.
+    needed, available = estimate_memory(aircraft), available_memory()
+    if available is None or needed <= MEMORY_FRACTION * available:
+        return
+    nodes, elastic = model_size(aircraft)
+    raise StructureError(
+        "components",
+        f"{len(aircraft.components)} components, {nodes} mass nodes and {elastic} elastic "
+        f"coordinates need about {needed / 1e9:.3g} GB to assemble, more than "
+        f"{MEMORY_FRACTION:.0%} of the {available / 1e9:.3g} GB available: use fewer "
+        "components, sections or shape functions (docs/model-file.md, Sizes)",
+    )
+
+
 def build_structure(aircraft: Aircraft) -> Structure:
     """Assemble the full-order structural model.
 
@@ -199,8 +291,10 @@ def build_structure(aircraft: Aircraft) -> Structure:
     ------
     StructureError
         When M(0) is singular (a coordinate that carries no inertia), or a beam has a
-        shape with no strain energy (more shape functions than its sections resolve).
+        shape with no strain energy (more shape functions than its sections resolve),
+        or when it would need more than `MEMORY_FRACTION` of the available memory.
     """
+    _check_memory(aircraft)
     beams = discretize(aircraft)
     nodes = build_nodes(aircraft, beams)
     M0 = mass_matrix(nodes)
@@ -211,4 +305,15 @@ def build_structure(aircraft: Aircraft) -> Structure:
     return Structure(aircraft=aircraft, beams=beams, nodes=nodes, M0=M0, K=K, C=C)
 
 
-__all__ = ["RIGID_NAMES", "Beam", "Nodes", "Structure", "StructureError", "build_structure"]
+__all__ = [
+    "MEMORY_FRACTION",
+    "RIGID_NAMES",
+    "Beam",
+    "Nodes",
+    "Structure",
+    "StructureError",
+    "available_memory",
+    "build_structure",
+    "estimate_memory",
+    "model_size",
+]
