@@ -9,7 +9,7 @@ from models import two_surface_aircraft
 from flexloads.atmosphere import isa
 from flexloads.cli import main
 from flexloads.dynamics.eom import build_flight_model, generalized_forces
-from flexloads.dynamics.trim import TrimCondition, TrimError, trim
+from flexloads.dynamics.trim import TrimCondition, TrimError, is_mirror_symmetric, trim
 from flexloads.mass_properties import mass_properties
 from flexloads.model import load_model
 from flexloads.model.variants import with_elastic_axis_offset
@@ -172,3 +172,56 @@ def test_a_response_command_that_cannot_trim_says_so_in_one_line_with_status_1(c
     assert main(["gust", "twinjet", "--airspeed", "30"]) == 1
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "twinjet" in err and "Traceback" not in err
+
+
+def _moved_tail_station(aircraft, shift=0.08):
+    # The slightly asymmetric aircraft: one right-tail station 8 cm outboard.
+    components = list(aircraft.components)
+    i = [c.name for c in components].index("right_tail")
+    station = list(components[i].sections.station)
+    station[5] += shift
+    sections = components[i].sections.model_copy(update={"station": tuple(station)})
+    components[i] = components[i].model_copy(update={"sections": sections})
+    return aircraft.model_copy(update={"components": tuple(components)})
+
+
+def _left_wing_incidence(aircraft, change_deg):
+    components = list(aircraft.components)
+    i = [c.name for c in components].index("left_wing")
+    incidence = components[i].incidence_deg + change_deg
+    components[i] = components[i].model_copy(update={"incidence_deg": incidence})
+    return aircraft.model_copy(update={"components": tuple(components)})
+
+
+def test_mirror_symmetry_is_found_in_the_structure_and_in_the_aerodynamics():
+    twinjet = load_model("twinjet")
+    assert is_mirror_symmetric(build_flight_model(twinjet))
+    assert is_mirror_symmetric(build_flight_model(two_surface_aircraft(stiffness=3e6)[0]))
+    assert not is_mirror_symmetric(build_flight_model(_moved_tail_station(twinjet)))
+    # the structure symmetric, one wing's strips not: only the equations of motion see it
+    assert not is_mirror_symmetric(build_flight_model(_left_wing_incidence(twinjet, 0.01)))
+
+
+def test_an_asymmetric_aircraft_trims_with_its_lateral_variables_freed():
+    model = build_flight_model(_moved_tail_station(load_model("twinjet")))
+    weight = model.structure.M0[0, 0] * model.gravity
+    result = trim(model, TrimCondition(250.0, 7620.0))
+    assert result.freed == ("bank",)  # aileron and rudder are free by default
+    F, M, _ = generalized_forces(model, result.angles, result.V, result.q, result.controls,
+                                 result.density)  # fmt: skip
+    # in equilibrium, the lateral force and moments included
+    assert np.abs(F).max() < 1e-8 * weight and np.abs(M).max() < 1e-8 * weight
+    assert result.values["bank"] != 0.0
+    # With bank held at zero it cannot: the message says what to free.
+    with pytest.raises(TrimError, match=r"residual F_y .*free bank to balance it"):
+        trim(model, TrimCondition(250.0, 7620.0, fixed={"bank": 0.0}))
+
+
+def test_a_symmetric_aircraft_trims_with_bank_fixed_as_before():
+    model = build_flight_model(load_model("twinjet"))
+    result = trim(model, TrimCondition(250.0, 7620.0))
+    assert result.freed == () and result.values["bank"] == 0.0
+    # the same solve as with bank fixed explicitly (the trim before lateral freeing)
+    fixed = trim(model, TrimCondition(250.0, 7620.0, fixed={"bank": 0.0}))
+    assert result.values == fixed.values
+    np.testing.assert_array_equal(result.q, fixed.q)

@@ -10,6 +10,12 @@ elastic coordinates q, which makes the static deformation part of the solution �
 by a bounded least-squares solve of these residuals (the modern form of the paper's
 quadratic-cost optimization). Which variables are free and the values of the fixed ones
 form the trim table: a climb is a flight-path angle, a pull-up a load factor.
+
+A mirror-symmetric aircraft in symmetric flight has no lateral force or moment to balance,
+so the bank angle may stay fixed at zero. An aircraft that is not mirror-symmetric
+(`is_mirror_symmetric`) has them, and the trim frees the lateral variables it was not told
+to fix (`LATERAL`: bank, aileron, rudder; the trim has no sideslip variable) and records
+which in `TrimResult.freed`.
 """
 
 from __future__ import annotations
@@ -21,8 +27,9 @@ from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
 from flexloads.atmosphere import isa
-from flexloads.dynamics.eom import FlightModel, generalized_forces, momentum_rates
+from flexloads.dynamics.eom import FlightModel, generalized_forces, momentum_rates, rhs
 from flexloads.dynamics.kinematics import rotation_to_body
+from flexloads.modes import mirror_operator
 from flexloads.structure.inertia import mass_matrix
 
 MACH_LIMIT = 1.0
@@ -40,6 +47,13 @@ _BOUNDS = {
     "flight_path": (-30.0, 30.0),
 }
 RESIDUAL_NAMES = ("F_x", "F_y", "F_z", "M_x", "M_y", "M_z")
+# The variables that balance the lateral residuals F_y, M_x, M_z.
+LATERAL = ("bank", "aileron", "rudder")
+LATERAL_RESIDUALS = ("F_y", "M_x", "M_z")
+# Relative tolerance of the mirror-symmetry check: the trim's own default tolerance, so an
+# asymmetry small enough to pass leaves lateral residuals the trim accepts with bank fixed
+# (round-off of a mirror-symmetric model is ~1e-14).
+MIRROR_TOLERANCE = 1e-8
 
 
 class TrimError(RuntimeError):
@@ -124,6 +138,9 @@ class TrimResult:
         Each rigid-body residual, forces in N and moments in N·m.
     controls : ndarray, shape (4,)
         [elevator, aileron, rudder] (rad) and throttle, as the equations take them.
+    freed : tuple of str
+        Lateral variables the trim freed itself because the model is not mirror-symmetric
+        (`is_mirror_symmetric`); empty for a mirror-symmetric one.
     """
 
     condition: TrimCondition
@@ -134,6 +151,7 @@ class TrimResult:
     residual: float
     residuals: dict[str, float]
     controls: NDArray[np.float64]
+    freed: tuple[str, ...] = ()
 
     @property
     def angles(self) -> NDArray[np.float64]:
@@ -198,6 +216,56 @@ def steady_residual(
     return momentum_rates(model, q, V, p, F, M, Q)
 
 
+def is_mirror_symmetric(model: FlightModel, tolerance: float = MIRROR_TOLERANCE) -> bool:
+    """Whether the aircraft is its own mirror image in the x-z plane, physics included.
+
+    Geometry, masses, M(0) and K must map onto themselves under the reflection y → −y
+    (`flexloads.modes.mirror_operator`), and the nonlinear equations of motion must commute
+    with it: f(S x, S u) = S f(x, u) at a generic flying state x (all velocities, angles
+    and elastic coordinates non-zero), where S reflects the state — y, roll and yaw change
+    sign, the elastic coordinates map through the reflection of the shape functions — and
+    the controls: aileron and rudder change sign, elevator and throttle do not. The second
+    check covers what the first cannot see: strips, control surfaces, engines, damping.
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model.
+    tolerance : float, optional
+        Relative tolerance of both checks (-): each block of f (position, angle, elastic
+        and momentum rates) must agree to this fraction of its own norm. The default, 1e-8,
+        is the trim's default tolerance (`TrimCondition.tolerance`).
+
+    Returns
+    -------
+    bool
+        True for a mirror-symmetric aircraft.
+    """
+    P = mirror_operator(model.structure, tol=tolerance)
+    if P is None:
+        return False
+    n = model.n_elastic
+    S = np.eye(model.state_size)
+    S[0:6, 0:6] = np.diag([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])  # R_f and roll, pitch, yaw
+    S[6 : 6 + n, 6 : 6 + n] = P[6:, 6:]
+    S[6 + n :, 6 + n :] = P  # p = M(q) V maps as V does, M being mirror-symmetric
+    mirror_controls = np.array([1.0, -1.0, -1.0, 1.0])
+    # A generic state about 100 m/s: every term of f(x) non-zero, none large.
+    rng = np.random.default_rng(0)
+    V = np.concatenate([[100.0], rng.normal(0.0, 2.0, 2), rng.normal(0.0, 0.05, 3 + n)])
+    x = model.state_from_velocities(rng.normal(0.0, 1.0, 3), rng.normal(0.0, 0.05, 3),
+                                    rng.normal(0.0, 1e-3, n), V)  # fmt: skip
+    u = np.array([*rng.normal(0.0, 0.02, 3), 0.5])
+    density = 1.0
+    f = rhs(model, 0.0, x, u, density)
+    f_mirror = rhs(model, 0.0, S @ x, mirror_controls * u, density)
+    for block in (slice(0, 3), slice(3, 6), slice(6, 6 + n), slice(6 + n, None)):
+        size = np.linalg.norm(f[block])
+        if np.linalg.norm(f_mirror[block] - (S @ f)[block]) > tolerance * max(size, 1e-300):
+            return False
+    return True
+
+
 def trim(model: FlightModel, condition: TrimCondition) -> TrimResult:
     """Trim the aircraft in steady flight with its static aeroelastic deformation.
 
@@ -211,17 +279,23 @@ def trim(model: FlightModel, condition: TrimCondition) -> TrimResult:
     Returns
     -------
     TrimResult
-        The trim variables, static deformation and residuals.
+        The trim variables, static deformation and residuals. On a model that is not
+        mirror-symmetric (`is_mirror_symmetric`) the lateral variables (`LATERAL`) that
+        are neither free nor in ``condition.fixed`` are freed, and named in ``freed``.
 
     Raises
     ------
     TrimError
-        When the residual stays above the tolerance; the message names the residual.
+        When the residual stays above the tolerance; the message names the residual, and
+        for a lateral one the fixed lateral variables that would balance it.
     """
     density = isa(condition.altitude).density
     n = model.n_elastic
     weight = model.structure.M0[0, 0] * model.gravity
-    rigid_free = [v for v in VARIABLES if v in condition.free]
+    # Only the variables left at their default need freeing: a value given is kept.
+    fixed_lateral = [v for v in LATERAL if v not in condition.free and v not in condition.fixed]
+    freed = tuple(fixed_lateral) if fixed_lateral and not is_mirror_symmetric(model) else ()
+    rigid_free = [v for v in VARIABLES if v in condition.free or v in freed]
     base = {v: float(condition.fixed.get(v, 0.0)) for v in VARIABLES}
     base["flight_path"] = float(condition.fixed.get("flight_path", condition.flight_path_deg))
     if "throttle" in rigid_free:
@@ -253,9 +327,14 @@ def trim(model: FlightModel, condition: TrimCondition) -> TrimResult:
     largest = float(np.abs(r[worst]))
     if largest > condition.tolerance:
         names = list(RESIDUAL_NAMES) + list(model.structure.coordinate_names[6:])
+        free = [*condition.free, *freed]
+        hint = ""
+        still_fixed = [v for v in LATERAL if v not in free]
+        if names[worst] in LATERAL_RESIDUALS and still_fixed:
+            hint = f"; a lateral residual: free {', '.join(still_fixed)} to balance it"
         raise TrimError(
             f"trim did not converge: residual {names[worst]} stayed at {largest:.3g} of the "
-            f"weight (tolerance {condition.tolerance:g}; free: {', '.join(condition.free)})"
+            f"weight (tolerance {condition.tolerance:g}; free: {', '.join(free)}){hint}"
         )
     angles = np.radians([values["bank"], values["pitch"], 0.0])
     V = _velocities(model, condition, angles, values["flight_path"])
@@ -270,4 +349,5 @@ def trim(model: FlightModel, condition: TrimCondition) -> TrimResult:
         residual=largest,
         residuals=dict(zip(RESIDUAL_NAMES, (float(v) for v in raw[:6]), strict=True)),
         controls=controls,
+        freed=freed,
     )
