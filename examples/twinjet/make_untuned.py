@@ -674,6 +674,14 @@ def toml_text(beams, points, values, props):
         "[shape_functions]",
         "bending = 2",
         "torsion = 2",
+        "",
+        "# Structural damping: 1 % of critical in every elastic aircraft shape function, the",
+        "# lower end of the 1-2 % usual for a riveted metal airframe (the paper gives none).",
+        "# The lower end because less damping gives the larger gust response and the lower",
+        "# flutter speed. Set kind = \"none\" for the undamped structure.",
+        "[damping]",
+        'kind = "modal"',
+        "ratio = 0.01",
     ]
     for b in beams:
         out += ["", "[[components]]", f'name = "{b.name}"', f'kind = "{b.kind}"']
