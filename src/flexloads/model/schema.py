@@ -562,7 +562,9 @@ class Damping(_Frozen):
     kind: Literal["none", "stiffness_proportional", "modal"] = Field(
         "none",
         description="none; stiffness_proportional (C = beta·K); or modal (the same damping "
-        "ratio in every elastic aircraft shape function).",
+        "ratio in every elastic aircraft shape function of the free aircraft, and in every "
+        "shape function of a clamped component; none in the rigid-body modes: "
+        "docs/theory.md, Damping).",
     )
     beta: float = Field(
         0.0,
