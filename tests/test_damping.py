@@ -115,3 +115,15 @@ def test_stiffness_proportional_damping_is_beta_k_on_the_elastic_block():
     np.testing.assert_array_equal(s.C[6:, 6:], beta * s.K[6:, 6:])
     idx = np.arange(s.n_elastic)
     np.testing.assert_array_equal(s.held_damping(idx), beta * s.K[6:, 6:])
+
+
+def test_clamped_flutter_matrices_carry_the_ratio_at_zero_airspeed(twinjet):
+    from flexloads.aero.flutter import aeroelastic_matrices
+    from flexloads.dynamics.eom import build_flight_model
+
+    model = build_flight_model(twinjet.aircraft)
+    for component in ("right_wing", None):  # a clamped wing, the restrained aircraft
+        m = aeroelastic_matrices(model, component)
+        ratios, n_zero, _ = _damped_ratios(m.M, m.C, m.K)
+        assert n_zero == 0 and len(ratios) == m.M.shape[0]
+        np.testing.assert_allclose(ratios, RATIO, rtol=1e-7)

@@ -125,7 +125,7 @@ def aeroelastic_matrices(model: FlightModel, component: str | None = None) -> Ae
     sub = np.ix_(6 + idx, 6 + idx)
     s = model.structure
     return AeroelasticMatrices(
-        M=s.M0[sub], C=s.C[sub], K=s.K[sub],
+        M=s.M0[sub], C=s.held_damping(idx), K=s.K[sub],  # modal in its own modes
         A=aerodynamic_stiffness(model, component), D=aerodynamic_damping(model, component),
     )  # fmt: skip
 
