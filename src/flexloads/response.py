@@ -264,9 +264,10 @@ def turbulence_dataset(
     roots = np.linalg.eigvals(closed)
     # Neutral roots (position, heading: |λ| ≈ 0, as in the stability sweeps) do not enter
     # the outputs; every other root must be damped, or its spectrum is unbounded.
-    scale = root_scale(roots)
-    unstable = unstable_roots(roots, scale)
-    undamped = roots[unstable | undamped_roots(roots, scale)]
+    # Not `scale`: that name is the turbulence scale length L of this function's arguments.
+    root_size = root_scale(roots)
+    unstable = unstable_roots(roots, root_size)
+    undamped = roots[unstable | undamped_roots(roots, root_size)]
     if undamped.size:
         worst = undamped[np.argmax(undamped.real)]
         loop = "open" if gain is None else "closed"
