@@ -678,7 +678,7 @@ def toml_text(beams, points, values, props):
         "# Structural damping: 1 % of critical in every elastic aircraft shape function, the",
         "# lower end of the 1-2 % usual for a riveted metal airframe (the paper gives none).",
         "# The lower end because less damping gives the larger gust response and the lower",
-        "# flutter speed. Set kind = \"none\" for the undamped structure.",
+        '# flutter speed. Set kind = "none" for the undamped structure.',
         "[damping]",
         'kind = "modal"',
         "ratio = 0.01",
