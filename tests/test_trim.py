@@ -13,6 +13,7 @@ from flexloads.dynamics.trim import TrimCondition, TrimError, is_mirror_symmetri
 from flexloads.mass_properties import mass_properties
 from flexloads.model import load_model
 from flexloads.model.variants import with_elastic_axis_offset
+from flexloads.model.writing import model_to_toml
 
 
 def test_rigid_two_surface_aircraft_trims_as_in_closed_form():
@@ -225,3 +226,18 @@ def test_a_symmetric_aircraft_trims_with_bank_fixed_as_before():
     fixed = trim(model, TrimCondition(250.0, 7620.0, fixed={"bank": 0.0}))
     assert result.values == fixed.values
     np.testing.assert_array_equal(result.q, fixed.q)
+
+
+def test_the_commands_say_when_the_trim_freed_lateral_variables(tmp_path, capsys):
+    path = tmp_path / "asymmetric.toml"
+    path.write_text(model_to_toml(_moved_tail_station(load_model("twinjet"))))
+    assert main(["trim", str(path), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["freed"] == ["bank"]
+    assert main(["trim", str(path)]) == 0
+    assert "bank (the model is not mirror-symmetric)" in capsys.readouterr().out
+    # gust, turbulence and linearize trim through cli.common: one note on stderr
+    assert main(["linearize", str(path), "--json"]) == 0
+    captured = capsys.readouterr()
+    assert "bank freed in the trim" in captured.err and len(captured.err.splitlines()) == 1
+    assert main(["trim", "twinjet", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["freed"] == []

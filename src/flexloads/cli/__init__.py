@@ -22,6 +22,7 @@ from flexloads.cli.common import DEFAULT_MODEL, EXIT_BAD_INPUT, CommandParser, c
 from flexloads.dynamics.trim import TrimError
 from flexloads.model import ModelError
 from flexloads.response import UnstableCaseError
+from flexloads.threads import limit_blas_threads
 
 __all__ = ["DEFAULT_MODEL", "EXIT_BAD_INPUT", "build_parser", "main"]
 
@@ -67,7 +68,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     # written are removed, finished ones stay (flexloads.files, flexloads.interrupts).
     restore = interrupts.install()
     try:
-        status = _main(argv)
+        # One BLAS thread: flexloads' dense problems are small, and on a busy 2-core machine
+        # two threads made them 4-17 times slower (benchmarks/bench_threads.py).
+        with limit_blas_threads():
+            status = _main(argv)
         interrupts.check()  # a signal held back inside a finalizer still ends the run
         return status
     except interrupts.Interrupted as exc:

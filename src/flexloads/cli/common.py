@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
@@ -597,7 +598,14 @@ def trim_level_flight(args: argparse.Namespace, model: FlightModel) -> TrimResul
         condition = TrimCondition(airspeed=args.airspeed, altitude=args.altitude)
     except ValueError as exc:
         raise ModelError("command line", "--airspeed", str(exc)) from None
-    return trim(model, condition)
+    result = trim(model, condition)
+    if result.freed:  # the user asked for level flight: say what else had to move
+        print(
+            f"flexloads: note: {', '.join(result.freed)} freed in the trim (the model is "
+            "not mirror-symmetric)",
+            file=sys.stderr,
+        )
+    return result
 
 
 def finite_or_none(value: float) -> float | None:

@@ -216,6 +216,8 @@ def _run_trim(args: argparse.Namespace) -> int:
         "converged": True,
         "free": list(condition.free),
         "fixed": condition.fixed,
+        # Lateral variables freed because the model is not mirror-symmetric.
+        "freed": list(result.freed),
         "pitch_deg": v["pitch"],
         "controls": {
             "elevator_deg": v["elevator"],
@@ -248,6 +250,8 @@ def _run_trim(args: argparse.Namespace) -> int:
     print(f"  flight path{v['flight_path']:9.3f} deg, bank {v['bank']:.3f} deg, "
           f"load factor {args.load_factor:g}")  # fmt: skip
     print(f"  residual   {result.residual:9.2e} (of the weight)")
+    if result.freed:
+        print(f"  freed      {', '.join(result.freed)} (the model is not mirror-symmetric)")
     print(f"{'component':>16} {'tip deflection (m)':>19} {'tip twist (deg)':>16}")
     for name, c in components.items():
         print(f"{name:>16} {c['deflection_m'][-1]:>19.4f} {c['twist_deg'][-1]:>16.4f}")

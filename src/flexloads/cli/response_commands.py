@@ -29,7 +29,7 @@ from flexloads.cli.common import (
 )
 from flexloads.dynamics.eom import FlightModel
 from flexloads.dynamics.linearize import LinearModel, linearize
-from flexloads.dynamics.stability import neutral_roots
+from flexloads.dynamics.stability import unstable_roots
 from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import (
     GRADIENT_RANGE,
@@ -223,7 +223,7 @@ def _run_gust(args: argparse.Namespace) -> int:
     limits = control_limit_report(model.aircraft, dataset, result.values)
     closed = linear.A if gain is None else linear.A - linear.B @ gain
     roots = np.linalg.eigvals(closed)
-    growing = roots[~neutral_roots(roots) & (roots.real > 0)]
+    growing = roots[unstable_roots(roots)]
     written = None
     if args.out:
         written = str(write_netcdf(dataset, Path(args.out) / "gust_response.nc"))
