@@ -107,11 +107,20 @@ def test_a_signal_inside_a_finalizer_is_raised_after_it_not_dropped():
         restore()
 
 
-def test_a_signal_as_the_temporary_file_is_made_leaves_none(tmp_path, monkeypatch):
+@pytest.mark.parametrize("other_thread", [False, True])
+def test_a_signal_as_the_temporary_file_is_made_leaves_none(tmp_path, monkeypatch, other_thread):
+    # other_thread: a live thread that does not block the signal (as BLAS workers do) takes
+    # the kernel's delivery; Python still runs the handler in the main thread. A signal mask
+    # in the main thread alone left the temporary file behind then.
     import tempfile
+    import threading
 
     made = []
     original = tempfile.mkstemp
+    idle = threading.Event()
+    worker = threading.Thread(target=idle.wait, daemon=True)
+    if other_thread:
+        worker.start()
 
     def mkstemp_then_signal(*args, **kwargs):
         handle, name = original(*args, **kwargs)
@@ -128,6 +137,7 @@ def test_a_signal_as_the_temporary_file_is_made_leaves_none(tmp_path, monkeypatc
             raise AssertionError("the block ran: the signal was not raised on the way in")
     finally:
         restore()
+        idle.set()
     assert made and not os.path.exists(made[0])
     assert not list(tmp_path.iterdir())
 

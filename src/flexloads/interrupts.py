@@ -26,6 +26,7 @@ RETRY_S = 0.005  # s before a signal caught inside a finalizer is raised again
 _UNSAFE = frozenset({"__del__", "finalize.__call__", "finalize._exitfunc"})
 
 _pending: int | None = None
+_deferring = 0  # depth of `deferred` blocks: the handler records instead of raising
 
 
 class Interrupted(SystemExit):
@@ -73,6 +74,8 @@ def _handler(signum: int, frame: FrameType | None) -> None:
     if signum != signal.SIGALRM:
         _pending = signum
     if _pending is None:  # a stray alarm
+        return
+    if _deferring:  # `deferred` raises it on leaving the block
         return
     if _in_finalizer(frame):  # raising here would be dropped: try again shortly
         signal.setitimer(signal.ITIMER_REAL, RETRY_S)
@@ -122,17 +125,21 @@ def check() -> None:
 def deferred() -> Iterator[None]:
     """Hold SIGINT and SIGTERM off for the block; one that came is raised on leaving it.
 
+    A flag the handler reads, not a signal mask: a mask holds a signal off only in the
+    thread that sets it, and the kernel gives a signal sent to the process to any thread
+    that does not block it (a BLAS worker), after which Python runs the handler in the main
+    thread all the same, inside the block.
+
     Yields
     ------
     None
-        Inside the block no handler runs.
+        Inside the block the handler only records a signal.
     """
-    try:
-        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
-    except (AttributeError, OSError, ValueError):  # no POSIX signal masks here
-        yield
-        return
+    global _deferring
+    _deferring += 1
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
+        _deferring -= 1
+        if not _deferring:
+            check()
