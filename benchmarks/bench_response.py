@@ -17,14 +17,10 @@ import time
 
 import numpy as np
 
+from flexloads.control.lqr import lqr_gain, paper_weights
 from flexloads.dynamics.eom import build_flight_model
-from flexloads.dynamics.linearize import (
-    linearize,
-    lqr_gain,
-    paper_weights,
-    strip_delays_along_path,
-    strip_gust_inputs,
-)
+from flexloads.dynamics.gust_inputs import strip_delays_along_path, strip_gust_inputs
+from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
 from flexloads.gust import OneMinusCosineGust
 from flexloads.model import load_model

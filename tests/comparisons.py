@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from flexloads.dynamics.linearize import strip_gust_inputs
+from flexloads.dynamics.gust_inputs import strip_gust_inputs
 from flexloads.gust import OneMinusCosineGust
 from flexloads.simulate import simulate_linear, simulate_nonlinear, simulate_two_step
 

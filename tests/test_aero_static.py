@@ -8,10 +8,10 @@ import pytest
 from models import uniform_beam
 from scipy.integrate import quad
 
-from flexloads.aero.static import divergence, static_deformation
 from flexloads.cli import main
 from flexloads.dynamics.eom import build_flight_model
 from flexloads.model import parse_model
+from flexloads.stability.divergence import divergence, static_deformation
 
 L, C, E, A, GJ, EI = 6.0, 1.5, 0.3, 2 * np.pi, 4.0e5, 2.0e6
 

@@ -118,8 +118,8 @@ def test_stiffness_proportional_damping_is_beta_k_on_the_elastic_block():
 
 
 def test_clamped_flutter_matrices_carry_the_ratio_at_zero_airspeed(twinjet):
-    from flexloads.aero.flutter import aeroelastic_matrices
     from flexloads.dynamics.eom import build_flight_model
+    from flexloads.stability.flutter import aeroelastic_matrices
 
     model = build_flight_model(twinjet.aircraft)
     for component in ("right_wing", None):  # a clamped wing, the restrained aircraft

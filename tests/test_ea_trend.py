@@ -16,8 +16,9 @@ our model gives, and checks here (docs/dynamics.md, "The e.a study"):
 import numpy as np
 import pytest
 
+from flexloads.control.lqr import lqr_gain, paper_weights
 from flexloads.dynamics.eom import build_flight_model
-from flexloads.dynamics.linearize import linearize, lqr_gain, paper_weights
+from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
 from flexloads.gust import OneMinusCosineGust
 from flexloads.model import load_model

@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 from models import uniform_beam
 
-from flexloads.aero.flutter import aeroelastic_matrices, stability_sweep
-from flexloads.aero.static import divergence
 from flexloads.cli import main
 from flexloads.dynamics.eom import build_flight_model
 from flexloads.model import parse_model
+from flexloads.stability.divergence import divergence
+from flexloads.stability.flutter import aeroelastic_matrices, stability_sweep
 
 DENSITY = 1.02
 
@@ -85,9 +85,9 @@ def test_flutter_command_json(tmp_path, capsys, sweep):
 
 def test_free_aircraft_sweep_tracks_the_trimmed_eigenvalues():
     from flexloads.dynamics.linearize import linearize
-    from flexloads.dynamics.stability import free_aircraft_sweep
     from flexloads.dynamics.trim import TrimCondition, trim
     from flexloads.model import load_model
+    from flexloads.stability.free_aircraft import free_aircraft_sweep
 
     model = build_flight_model(load_model("twinjet"))
     speeds = np.array([240.0, 245.0, 250.0])

@@ -64,9 +64,11 @@ def test_linear_model_exports(tmp_path):
     import control
 
     from flexloads.dynamics.eom import build_flight_model
-    from flexloads.dynamics.linearize import linearize, save_linear_model, to_statespace
+    from flexloads.dynamics.linearize import linearize
     from flexloads.dynamics.trim import TrimCondition, trim
+    from flexloads.export import to_statespace
     from flexloads.model import load_model
+    from flexloads.results import save_linear_model
 
     model = build_flight_model(load_model("twinjet"))
     linear = linearize(model, trim(model, TrimCondition(250.0, 7620.0)))
@@ -82,7 +84,7 @@ def test_linear_model_exports(tmp_path):
     np.testing.assert_allclose(np.sort_complex(system.poles()),
                                np.sort_complex(np.linalg.eigvals(linear.A)), atol=1e-6)  # fmt: skip
     # The reduced model exports too (the paper's 24 DOF).
-    from flexloads.dynamics.linearize import reduce_linear_model
+    from flexloads.dynamics.reduction import reduce_linear_model
     from flexloads.modes import reduce_model, solve_modes
 
     result = trim(model, TrimCondition(250.0, 7620.0))

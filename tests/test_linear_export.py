@@ -10,8 +10,9 @@ import pytest
 import xarray as xr
 
 from flexloads.cli import main
+from flexloads.control.lqr import lqr_gain, paper_weights
 from flexloads.dynamics.eom import build_flight_model
-from flexloads.dynamics.linearize import linearize, lqr_gain, paper_weights
+from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
 from flexloads.files import atomic_destination
 from flexloads.model import load_model

@@ -6,13 +6,10 @@ import numpy as np
 import pytest
 from models import two_surface_aircraft
 
+from flexloads.control.lqr import lqr_gain, paper_weights
 from flexloads.dynamics.eom import build_flight_model, rhs
-from flexloads.dynamics.linearize import (
-    linearize,
-    lqr_gain,
-    paper_weights,
-    strip_gust_inputs,
-)
+from flexloads.dynamics.gust_inputs import strip_gust_inputs
+from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
 from flexloads.gust import OneMinusCosineGust
 from flexloads.mass_properties import mass_properties
@@ -72,7 +69,7 @@ def test_open_loop_is_stable_but_for_position_and_heading(twinjet):
     assert np.all(eigenvalues[~zero].real < 0)
     # The sweeps' and spectra's own test for neutral roots agrees, with room to spare: the
     # slowest true mode (the spiral, 2e-3 1/s) is far above its tolerance.
-    from flexloads.dynamics.stability import neutral_roots
+    from flexloads.stability.roots import neutral_roots
 
     neutral = neutral_roots(eigenvalues)
     np.testing.assert_array_equal(neutral, zero)
@@ -136,7 +133,7 @@ def test_gust_reaches_each_strip_at_its_own_time(twinjet):
 
 
 def test_reduced_model_with_every_shape_function_has_the_full_eigenvalues(twinjet):
-    from flexloads.dynamics.linearize import reduce_linear_model
+    from flexloads.dynamics.reduction import reduce_linear_model
     from flexloads.modes import reduce_model, solve_modes
 
     model, result, linear = twinjet

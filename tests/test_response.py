@@ -9,8 +9,10 @@ import xarray as xr
 from models import two_surface_aircraft
 
 from flexloads.cli import main
+from flexloads.control.lqr import lqr_gain, paper_weights
 from flexloads.dynamics.eom import build_flight_model, velocities
-from flexloads.dynamics.linearize import linearize, lqr_gain, paper_weights, strip_gust_inputs
+from flexloads.dynamics.gust_inputs import strip_gust_inputs
+from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
 from flexloads.gust import OneMinusCosineGust, continuous_turbulence_intensity, von_karman_psd
 from flexloads.model import load_model

@@ -7,7 +7,8 @@ from comparisons import gust_errors_against_nonlinear
 from models import two_surface_aircraft
 
 from flexloads.dynamics.eom import build_flight_model
-from flexloads.dynamics.linearize import linearize, strip_gust_inputs
+from flexloads.dynamics.gust_inputs import strip_gust_inputs
+from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
 from flexloads.gust import OneMinusCosineGust
 from flexloads.model import load_model

@@ -45,9 +45,10 @@ def test_delays_are_measured_from_the_foremost_strip():
 
 
 def test_twinjet_closed_loop_turbulence_response_is_resolved_by_the_grid():
+    from flexloads.control.lqr import lqr_gain, paper_weights
     from flexloads.dynamics.eom import build_flight_model
     from flexloads.dynamics.kinematics import rotation_to_body
-    from flexloads.dynamics.linearize import linearize, lqr_gain, paper_weights
+    from flexloads.dynamics.linearize import linearize
     from flexloads.dynamics.trim import TrimCondition, trim
     from flexloads.model import load_model
 
@@ -107,13 +108,10 @@ def test_default_grid_resolves_a_lightly_damped_resonance(zeta):
 
 
 def test_modal_frequency_response_equals_one_solve_per_frequency():
+    from flexloads.control.lqr import lqr_gain, paper_weights
     from flexloads.dynamics.eom import build_flight_model
-    from flexloads.dynamics.linearize import (
-        linearize,
-        lqr_gain,
-        paper_weights,
-        strip_delays_along_path,
-    )
+    from flexloads.dynamics.gust_inputs import strip_delays_along_path
+    from flexloads.dynamics.linearize import linearize
     from flexloads.dynamics.trim import TrimCondition, trim
     from flexloads.model import load_model
     from flexloads.outputs import response_outputs

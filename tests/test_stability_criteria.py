@@ -5,10 +5,12 @@ import numpy as np
 import pytest
 from models import uniform_beam
 
-from flexloads.aero.flutter import aeroelastic_matrices, stability_sweep
 from flexloads.atmosphere import isa
 from flexloads.dynamics.eom import build_flight_model
-from flexloads.dynamics.stability import (
+from flexloads.model import load_model, parse_model
+from flexloads.model.schema import Damping
+from flexloads.stability.flutter import aeroelastic_matrices, stability_sweep
+from flexloads.stability.roots import (
     ROUNDOFF_TOLERANCE,
     damping_ratio,
     flutter_g,
@@ -16,8 +18,6 @@ from flexloads.dynamics.stability import (
     undamped_roots,
     unstable_roots,
 )
-from flexloads.model import load_model, parse_model
-from flexloads.model.schema import Damping
 
 
 def _pair(sigma, omega):

@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 from models import uniform_beam
 
-from flexloads.aero.static import divergence
 from flexloads.dynamics.eom import build_flight_model
 from flexloads.model import parse_model
 from flexloads.model.variants import with_elastic_axis_offset
 from flexloads.modes import solve_modes
+from flexloads.stability.divergence import divergence
 from flexloads.structure import build_structure
 
 L, C, A, GJ, EI, AC = 6.0, 1.5, 2 * np.pi, 4.0e5, 2.0e6, -0.3

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 from test_flutter import goland_with_strips
 
-from flexloads.aero.flutter import aeroelastic_matrices, stability_sweep
-from flexloads.aero.static import divergence
 from flexloads.dynamics.eom import build_flight_model
 from flexloads.model import bundled_models, load_model, parse_model
+from flexloads.stability.divergence import divergence
+from flexloads.stability.flutter import aeroelastic_matrices, stability_sweep
 from flexloads.tuning import load_targets, tune
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -18,8 +18,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from flexloads.control.lqr import lqr_gain, paper_weights
 from flexloads.dynamics.eom import build_flight_model
-from flexloads.dynamics.linearize import linearize, lqr_gain, paper_weights
+from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
 from flexloads.gust import OneMinusCosineGust
 from flexloads.model import load_model

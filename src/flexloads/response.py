@@ -20,8 +20,8 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from flexloads.dynamics.eom import FlightModel
-from flexloads.dynamics.linearize import LinearModel, strip_delays_along_path, strip_gust_inputs
-from flexloads.dynamics.stability import root_scale, undamped_roots, unstable_roots
+from flexloads.dynamics.gust_inputs import strip_delays_along_path, strip_gust_inputs
+from flexloads.dynamics.linearize import LinearModel
 from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import VON_KARMAN_SCALE, OneMinusCosineGust
 from flexloads.model.schema import Aircraft
@@ -29,6 +29,7 @@ from flexloads.outputs import response_outputs
 from flexloads.results import gust_response_dataset
 from flexloads.simulate import simulate_linear, simulate_nonlinear, simulate_two_step
 from flexloads.spectral import turbulence_response
+from flexloads.stability.roots import root_scale, undamped_roots, unstable_roots
 
 Method = Literal["direct", "paper", "nonlinear"]
 
@@ -244,7 +245,7 @@ def turbulence_dataset(
     ------
     UnstableCaseError
         If the (open or closed loop) system has a root with a positive or zero real part
-        (unstable or undamped, `flexloads.dynamics.stability.unstable_roots` and
+        (unstable or undamped, `flexloads.stability.roots.unstable_roots` and
         `undamped_roots`). Zero roots (`neutral_roots`: position, heading) are allowed:
         they do not enter the outputs.
 

@@ -9,7 +9,8 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from flexloads.dynamics.eom import FlightModel, velocities, velocity_jacobian
-from flexloads.files import atomic_destination
+from flexloads.dynamics.linearize import LinearModel
+from flexloads.files import atomic_destination, write_npz
 
 
 def gust_response_dataset(
@@ -222,3 +223,17 @@ def stability_dataset(
     coords = {"airspeed": ("airspeed", np.asarray(airspeed, dtype=float), {"units": "m/s"}),
               "root": np.arange(lam.shape[1])}  # fmt: skip
     return xr.Dataset(data, coords=coords, attrs=dict(attrs or {}))
+
+
+def save_linear_model(linear: LinearModel, path: str) -> None:
+    """Write A, B, E, x0, u0 and the drift to a NumPy ``.npz`` file, atomically.
+
+    Parameters
+    ----------
+    linear : LinearModel
+        The linear model.
+    path : str
+        Destination (``.npz``).
+    """
+    write_npz(path, A=linear.A, B=linear.B, E=linear.E, E_lateral=linear.E_lateral,
+              x0=linear.x0, u0=linear.u0, drift=linear.drift)  # fmt: skip

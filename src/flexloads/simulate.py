@@ -244,8 +244,8 @@ def simulate_two_step(
         δx⁽⁰⁾ and δx⁽¹⁾ at `times`.
     """
     from flexloads.dynamics.eom import generalized_forces, momentum_rates
+    from flexloads.dynamics.gust_inputs import strip_gust_inputs
     from flexloads.dynamics.kinematics import euler_rates, rotation_to_body
-    from flexloads.dynamics.linearize import strip_gust_inputs
     from flexloads.structure.inertia import mass_matrix
 
     n = model.n_elastic

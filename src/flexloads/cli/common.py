@@ -13,8 +13,8 @@ from typing import NoReturn
 
 import numpy as np
 
+from flexloads.control.lqr import PAPER_Q_RIGID, PAPER_R, LQRError, lqr_gain, lqr_weights
 from flexloads.dynamics.eom import FlightModel, build_flight_model
-from flexloads.dynamics.linearize import PAPER_Q_RIGID, PAPER_R, LQRError, lqr_gain, lqr_weights
 from flexloads.dynamics.trim import TrimCondition, TrimResult, trim
 from flexloads.model import ModelError, bundled_models, load_model
 from flexloads.model.schema import Aircraft
@@ -505,7 +505,7 @@ def lqr_weights_of(args: argparse.Namespace, state_size: int) -> tuple[np.ndarra
     Returns
     -------
     Q, R : ndarray
-        `flexloads.dynamics.linearize.lqr_weights`.
+        `flexloads.control.lqr.lqr_weights`.
     """
     rigid = PAPER_Q_RIGID if args.lqr_q is None else args.lqr_q
     controls = PAPER_R if args.lqr_r is None else args.lqr_r

@@ -9,8 +9,6 @@ from typing import Any
 
 import numpy as np
 
-from flexloads.aero.flutter import aeroelastic_matrices, stability_sweep
-from flexloads.aero.static import divergence
 from flexloads.atmosphere import isa
 from flexloads.cli.common import (
     ASF_COUNT,
@@ -30,20 +28,11 @@ from flexloads.cli.common import (
     lqr_weights_of,
     trim_level_flight,
 )
+from flexloads.control.lqr import LQRError
 from flexloads.dynamics.eom import FlightModel
-from flexloads.dynamics.linearize import (
-    LQRError,
-    linearize,
-    reduce_linear_model,
-    strip_delays_along_path,
-)
-from flexloads.dynamics.stability import (
-    damping_ratio,
-    free_aircraft_sweep,
-    neutral_roots,
-    real_roots,
-    root_scale,
-)
+from flexloads.dynamics.gust_inputs import strip_delays_along_path
+from flexloads.dynamics.linearize import linearize
+from flexloads.dynamics.reduction import reduce_linear_model
 from flexloads.dynamics.trim import DEFAULT_FREE, MACH_LIMIT, TrimCondition, TrimError, trim
 from flexloads.files import write_npz
 from flexloads.model import ModelError
@@ -54,6 +43,10 @@ from flexloads.results import (
     state_names,
     write_netcdf,
 )
+from flexloads.stability.divergence import divergence
+from flexloads.stability.flutter import aeroelastic_matrices, stability_sweep
+from flexloads.stability.free_aircraft import free_aircraft_sweep
+from flexloads.stability.roots import damping_ratio, neutral_roots, real_roots, root_scale
 
 MAX_SWEEP_SPEEDS = 2000
 """Most airspeeds in one ``flutter --speeds`` sweep: each costs an eigen-solution (the
@@ -501,7 +494,7 @@ def _run_linearize(args: argparse.Namespace) -> int:
 
 
 def _roots_summary(A: np.ndarray, count: int = 5) -> dict:
-    # The one convention of flexloads.dynamics.stability: zero roots by its tolerance, the
+    # The one convention of flexloads.stability.roots: zero roots by its tolerance, the
     # oscillatory ones those not real within it, ζ = −σ/|λ|.
     roots = np.linalg.eigvals(A)
     scale = root_scale(roots)

@@ -29,7 +29,6 @@ from flexloads.cli.common import (
 )
 from flexloads.dynamics.eom import FlightModel
 from flexloads.dynamics.linearize import LinearModel, linearize
-from flexloads.dynamics.stability import unstable_roots
 from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import (
     GRADIENT_RANGE,
@@ -47,6 +46,7 @@ from flexloads.response import (
     turbulence_dataset,
 )
 from flexloads.results import write_netcdf
+from flexloads.stability.roots import unstable_roots
 
 CS25_LOW, CS25_HIGH = GRADIENT_RANGE  # m, CS-25.341(a)(1)
 N0_TAIL_LIMIT = 0.05  # share of ∫ω²Φ in the grid's top octave above which N₀ is flagged

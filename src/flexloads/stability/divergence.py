@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from flexloads.derivatives import complex_step_jacobian
 from flexloads.dynamics.eom import FlightModel, generalized_forces
-from flexloads.dynamics.stability import real_roots, root_scale, unstable_roots
+from flexloads.stability.roots import real_roots, root_scale, unstable_roots
 from flexloads.structure.geometry import descendants
 
 

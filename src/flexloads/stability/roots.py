@@ -1,18 +1,10 @@
-"""Stability of the free, trimmed aircraft over an airspeed sweep: open- and closed-loop
-eigenvalues of the first-order model, modes followed by their shapes."""
+"""One criterion for the roots of every stability question: zero, real, unstable or undamped
+within round-off, and one convention for their damping ratio."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
-import scipy.linalg
 from numpy.typing import NDArray
-from scipy.optimize import linear_sum_assignment
-
-from flexloads.dynamics.eom import FlightModel
-from flexloads.dynamics.linearize import PAPER_Q_RIGID, PAPER_R, linearize, lqr_gain, lqr_weights
-from flexloads.dynamics.trim import TrimCondition, TrimError, trim
 
 ROUNDOFF_TOLERANCE = 1e-10
 """Relative size below which a root, or a part of one, is zero within round-off.
@@ -189,124 +181,3 @@ def flutter_g(roots: NDArray[np.complex128], scale: float | None = None) -> NDAr
     omega = np.abs(lam.imag)
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(omega <= ROUNDOFF_TOLERANCE * size, np.nan, 2 * lam.real / omega)
-
-
-@dataclass(frozen=True)
-class FreeAircraftSweep:
-    """Eigenvalues of the trimmed aircraft against airspeed.
-
-    Attributes
-    ----------
-    airspeed : ndarray, shape (k,)
-        Airspeeds asked for (m/s).
-    eigenvalues : ndarray, shape (k, 12 + 2n)
-        Eigenvalues, columns tracked mode by mode (1/s); a row of NaN where the aircraft
-        could not be trimmed.
-    unstable_from : float or None
-        Lowest trimmed airspeed of the sweep with an unstable root (`unstable_roots`): one
-        whose real part is above round-off (m/s). Zero and undamped roots are not.
-    failed : tuple of (float, str)
-        The airspeeds that could not be trimmed (m/s), each with the reason: a gap in the
-        sweep.
-    undamped_at : tuple of float
-        Trimmed airspeeds with an undamped root (`undamped_roots`), neutral but not zero
-        (m/s).
-    """
-
-    airspeed: NDArray[np.float64]
-    eigenvalues: NDArray[np.complex128]
-    unstable_from: float | None
-    failed: tuple[tuple[float, str], ...] = ()
-    undamped_at: tuple[float, ...] = ()
-
-    @property
-    def trimmed(self) -> NDArray[np.bool_]:
-        """Which airspeeds were trimmed, shape (k,)."""
-        return np.all(np.isfinite(self.eigenvalues), axis=1)
-
-    @property
-    def frequency_hz(self) -> NDArray[np.float64]:
-        """V-f data: |Im λ| / 2π of every tracked root (Hz), shape (k, 12 + 2n)."""
-        return np.abs(self.eigenvalues.imag) / (2 * np.pi)
-
-    @property
-    def g(self) -> NDArray[np.float64]:
-        """V-g data in the flutter convention (`flutter_g`): 2 Re λ / |Im λ|, NaN real roots."""
-        return flutter_g(self.eigenvalues)
-
-    @property
-    def damping_ratio(self) -> NDArray[np.float64]:
-        """V-g data (`damping_ratio`): ζ = −Re λ / |λ|, ±1 real roots, NaN zero ones."""
-        return damping_ratio(self.eigenvalues)
-
-
-def free_aircraft_sweep(
-    model: FlightModel,
-    airspeeds: NDArray[np.float64],
-    altitude: float,
-    closed_loop: bool = False,
-    lqr_rigid: float = PAPER_Q_RIGID,
-    lqr_controls: tuple[float, float, float, float] = PAPER_R,
-) -> FreeAircraftSweep:
-    """Trim, linearize and solve the eigenvalues at every airspeed that trims.
-
-    Parameters
-    ----------
-    model : FlightModel
-        The flight model.
-    airspeeds : ndarray, shape (k,)
-        Increasing airspeeds (m/s). One that cannot be trimmed (`TrimError`, or a
-        `ValueError` of its `TrimCondition`) leaves a gap: a NaN row and an entry of
-        ``failed``; the modes are followed across it.
-    altitude : float
-        Altitude (m).
-    closed_loop : bool, optional
-        With the LQR of Eq. (18), recomputed at each airspeed.
-    lqr_rigid : float, optional
-        Q on the rigid-body displacements (the paper's 250).
-    lqr_controls : tuple of 4 float, optional
-        R on elevator, aileron, rudder, thrust (the paper's 1e5, 1e5, 1e5, 1e6).
-
-    Returns
-    -------
-    FreeAircraftSweep
-        Tracked eigenvalues, the lowest unstable airspeed of the sweep, and the gaps.
-
-    Raises
-    ------
-    flexloads.dynamics.linearize.LQRError
-        With `closed_loop`, where the weights give no gain: a fault of the weights, not of
-        one airspeed.
-    """
-    speeds = np.asarray(airspeeds, dtype=float)
-    size = 12 + 2 * model.n_elastic
-    tracked, previous, unstable = [], None, None
-    failed: list[tuple[float, str]] = []
-    undamped: list[float] = []
-    for V in speeds:
-        try:
-            linear = linearize(model, trim(model, TrimCondition(float(V), altitude)))
-        except (TrimError, ValueError) as exc:
-            failed.append((float(V), str(exc)))
-            tracked.append(np.full(size, np.nan + 1j * np.nan))
-            continue
-        A = linear.A
-        if closed_loop:
-            weights = lqr_weights(linear.state_size, lqr_rigid, lqr_controls)
-            A = A - linear.B @ lqr_gain(linear.A, linear.B, *weights)
-        lam, X = scipy.linalg.eig(A)
-        X = X / np.linalg.norm(X, axis=0)
-        if previous is not None:
-            _, order = linear_sum_assignment(-(np.abs(previous.conj().T @ X) ** 2))
-            lam, X = lam[order], X[:, order]
-        tracked.append(lam)
-        previous = X
-        scale = root_scale(lam)
-        if unstable is None and np.any(unstable_roots(lam, scale)):
-            unstable = float(V)
-        if np.any(undamped_roots(lam, scale)):
-            undamped.append(float(V))
-    return FreeAircraftSweep(
-        airspeed=speeds, eigenvalues=np.array(tracked), unstable_from=unstable,
-        failed=tuple(failed), undamped_at=tuple(undamped),
-    )  # fmt: skip

@@ -7,7 +7,7 @@ per unit dynamic pressure and per unit ρV (complex step of the strip forces in 
 Its eigenvalues λ = σ ± iω over an airspeed sweep give the damping g = 2σ/|ω| and the
 frequency; modes are followed from speed to speed by their shapes (MAC). Flutter is where
 an oscillatory root becomes unstable, divergence where a real root does, by the one
-criterion of `flexloads.dynamics.stability.unstable_roots` (real part above round-off);
+criterion of `flexloads.stability.roots.unstable_roots` (real part above round-off);
 both are refined by bisection on the eigenvalues themselves.
 """
 
@@ -20,10 +20,10 @@ import scipy.linalg
 from numpy.typing import NDArray
 from scipy.optimize import brentq, linear_sum_assignment
 
-from flexloads.aero.static import aerodynamic_stiffness, component_coordinates
 from flexloads.derivatives import complex_step_jacobian
 from flexloads.dynamics.eom import FlightModel, generalized_forces
-from flexloads.dynamics.stability import (
+from flexloads.stability.divergence import aerodynamic_stiffness, component_coordinates
+from flexloads.stability.roots import (
     ROUNDOFF_TOLERANCE,
     damping_ratio,
     flutter_g,
@@ -141,7 +141,7 @@ class StabilitySweep:
     eigenvalues : ndarray, shape (k, 2m)
         Eigenvalues at each airspeed (1/s), columns tracked mode by mode.
     damping : ndarray, shape (k, 2m)
-        g = 2σ/|ω| (`flexloads.dynamics.stability.flutter_g`: NaN for real roots).
+        g = 2σ/|ω| (`flexloads.stability.roots.flutter_g`: NaN for real roots).
     frequency_hz : ndarray, shape (k, 2m)
         |ω| / 2π.
     flutter_speed : float or None
@@ -209,7 +209,7 @@ def stability_sweep(
     """Eigenvalues over an airspeed sweep, with flutter and divergence speeds.
 
     Flutter and divergence are where a root first becomes unstable by the one criterion of
-    `flexloads.dynamics.stability.unstable_roots`: an undamped mode is never flutter.
+    `flexloads.stability.roots.unstable_roots`: an undamped mode is never flutter.
 
     Parameters
     ----------
