@@ -18,10 +18,11 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
-from scipy.optimize import brentq, linear_sum_assignment
+from scipy.optimize import brentq
 
 from flexloads.derivatives import complex_step_jacobian
 from flexloads.dynamics.eom import FlightModel, generalized_forces
+from flexloads.mode_tracking import track_modes
 from flexloads.stability.divergence import aerodynamic_stiffness, component_coordinates
 from flexloads.stability.roots import (
     ROUNDOFF_TOLERANCE,
@@ -231,8 +232,7 @@ def stability_sweep(
         lam, X = scipy.linalg.eig(matrices.state_matrix(V, density))
         X = X / np.linalg.norm(X, axis=0)
         if previous is not None:
-            mac = np.abs(previous.conj().T @ X) ** 2
-            _, order = linear_sum_assignment(-mac)
+            order, _ = track_modes(previous, X)
             lam, X = lam[order], X[:, order]
         else:
             order = np.argsort(np.abs(lam.imag) + 1e-12 * lam.real)

@@ -8,12 +8,12 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
-from scipy.optimize import linear_sum_assignment
 
 from flexloads.control.lqr import PAPER_Q_RIGID, PAPER_R, lqr_gain, lqr_weights
 from flexloads.dynamics.eom import FlightModel
 from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, TrimError, trim
+from flexloads.mode_tracking import track_modes
 from flexloads.stability.roots import (
     damping_ratio,
     flutter_g,
@@ -129,7 +129,7 @@ def free_aircraft_sweep(
         lam, X = scipy.linalg.eig(A)
         X = X / np.linalg.norm(X, axis=0)
         if previous is not None:
-            _, order = linear_sum_assignment(-(np.abs(previous.conj().T @ X) ** 2))
+            order, _ = track_modes(previous, X)
             lam, X = lam[order], X[:, order]
         tracked.append(lam)
         previous = X

@@ -12,8 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import least_squares, linear_sum_assignment
+from scipy.optimize import least_squares
 
+from flexloads.mode_tracking import mac_matrix, track_modes
 from flexloads.model.loading import ModelError
 from flexloads.model.schema import Aircraft
 from flexloads.modes import Modes, reflection_matrix, solve_modes
@@ -97,7 +98,7 @@ def mac(a: NDArray[np.float64], b: NDArray[np.float64], M: NDArray[np.float64]) 
     float
         (aᵀMb)² / ((aᵀMa)(bᵀMb)), between 0 and 1.
     """
-    return float((a @ M @ b) ** 2 / ((a @ M @ a) * (b @ M @ b)))
+    return float(mac_matrix(a[:, None], b[:, None], M)[0, 0])
 
 
 def eigenvalue_sensitivities(
@@ -184,20 +185,13 @@ class _Problem:
             # Follow each mode by its shape from the last point evaluated (modes may cross),
             # one mode per target: an assignment on the MAC matrix.
             elastic = modes.shapes[:, modes.n_rigid :]
-            previous = self.tracked[:, by_index]
-            numerator = (previous.T @ M @ elastic) ** 2
-            norms = (
-                np.einsum("ai,ab,bi->i", previous, M, previous)[:, None]
-                * np.einsum("ai,ab,bi->i", elastic, M, elastic)[None, :]
-            )
-            macs = numerator / norms
-            rows, columns = linear_sum_assignment(-macs)
-            for r, c in zip(rows, columns, strict=True):
+            columns, macs = track_modes(self.tracked[:, by_index], elastic, M)
+            for r, c in enumerate(columns):
                 i = by_index[r]
-                if macs[r, c] < self.spec.options.min_mac:
+                if macs[r] < self.spec.options.min_mac:
                     raise ModelError(self.source, f"targets[{i}].index",
                                      f"no mode resembles mode {self.reference[i] + 1} any more "
-                                     f"(best MAC {macs[r, c]:.2f})")  # fmt: skip
+                                     f"(best MAC {macs[r]:.2f})")  # fmt: skip
                 chosen[i] = modes.n_rigid + c
             self.tracked = modes.shapes[:, chosen]
         which = np.array(chosen)
