@@ -20,7 +20,7 @@ def _crossing_system(p):
 
 
 def test_mac_is_one_for_parallel_zero_for_orthogonal_and_phase_blind():
-    K, M, Phi = _crossing_system(0.0)
+    _, M, Phi = _crossing_system(0.0)
     macs = mac_matrix(Phi, Phi * np.array([2.0, -3.0, 0.5]), M)
     np.testing.assert_allclose(macs, np.eye(3), atol=1e-12)
     complex_shapes = Phi * np.exp(1j * np.array([0.3, 2.0, -1.0]))
@@ -30,7 +30,7 @@ def test_mac_is_one_for_parallel_zero_for_orthogonal_and_phase_blind():
 def test_modes_followed_through_a_crossing():
     previous, followed = None, []
     for p in np.linspace(0.0, 1.0, 10):
-        K, M, Phi = _crossing_system(p)
+        K, M, _ = _crossing_system(p)
         lam, X = scipy.linalg.eigh(K, M, subset_by_index=[2, 4])  # sorted by size
         if previous is not None:
             order, macs = track_modes(previous, X, M)
@@ -40,8 +40,9 @@ def test_modes_followed_through_a_crossing():
         previous = X
     followed = np.array(followed)
     p = np.linspace(0.0, 1.0, 10)
-    # (p = 0.5, where the two are one double root, is not a point.) Each column keeps its own mode: ω² = 1 + p, 2 − p, 4 through the crossing at p = 0.5,
-    # where sorting by size alone would have swapped the first two after it.
+    # Each column keeps its own mode: ω² = 1 + p, 2 − p, 4 through the crossing at
+    # p = 0.5 (not a point: a double root there has no unique shapes), where sorting by
+    # size alone would have swapped the first two after it.
     np.testing.assert_allclose(followed[:, :2], np.c_[1.0 + p, 2.0 - p], atol=1e-9)
     np.testing.assert_allclose(followed[:, 2], 4.0, atol=1e-9)
 

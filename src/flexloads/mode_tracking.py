@@ -14,9 +14,11 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import linear_sum_assignment
 
+Shapes = NDArray[np.number]
+
 
 def mac_matrix(
-    previous: NDArray[np.number], current: NDArray[np.number], weight: NDArray[np.number] | None = None
+    previous: Shapes, current: Shapes, weight: Shapes | None = None
 ) -> NDArray[np.float64]:
     """Modal assurance criterion of every pair of columns of two sets of shapes.
 
@@ -49,7 +51,7 @@ def mac_matrix(
 
 
 def track_modes(
-    previous: NDArray[np.number], current: NDArray[np.number], weight: NDArray[np.number] | None = None
+    previous: Shapes, current: Shapes, weight: Shapes | None = None
 ) -> tuple[NDArray[np.int_], NDArray[np.float64]]:
     """Pair each previous shape with a different current shape, by the largest total MAC.
 
