@@ -7,7 +7,6 @@ import copy
 import json
 import math
 import os
-import re
 import tempfile
 import traceback
 import warnings
@@ -22,80 +21,8 @@ from hypothesis import strategies as st
 from flexloads.cli import main
 from flexloads.model import load_model
 
-# --------------------------------------------------------------------------------------
-# A tiny TOML writer for the nested dict / list / float / int / str / bool of a model.
-# --------------------------------------------------------------------------------------
-
-_BARE_KEY = re.compile(r"^[A-Za-z0-9_-]+$")
-
-
-def _toml_key(key: str) -> str:
-    return key if _BARE_KEY.match(key) else _toml_string(key)
-
-
-def _toml_string(text: str) -> str:
-    out = ['"']
-    for ch in text:
-        if ch in '"\\':
-            out.append("\\" + ch)
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-            out.append(f"\\u{ord(ch):04X}")
-        else:
-            out.append(ch)
-    out.append('"')
-    return "".join(out)
-
-
-def _toml_value(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        if math.isnan(value):
-            return "nan"
-        if math.isinf(value):
-            return "inf" if value > 0 else "-inf"
-        return repr(value)
-    if isinstance(value, str):
-        return _toml_string(value)
-    if isinstance(value, list | tuple):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    if isinstance(value, dict):
-        items = (f"{_toml_key(k)} = {_toml_value(v)}" for k, v in value.items())
-        return "{" + ", ".join(items) + "}"
-    raise TypeError(f"cannot write {type(value).__name__} as TOML")
-
-
-def _is_table_array(value: Any) -> bool:
-    return isinstance(value, list) and bool(value) and all(isinstance(v, dict) for v in value)
-
-
-def _write_table(table: dict[str, Any], path: list[str], lines: list[str]) -> None:
-    # Plain keys first, then sub-tables, then arrays of tables, so that every key lands
-    # in the table it belongs to.
-    for key, value in table.items():
-        if not isinstance(value, dict) and not _is_table_array(value):
-            lines.append(f"{_toml_key(key)} = {_toml_value(value)}")
-    for key, value in table.items():
-        if isinstance(value, dict):
-            sub = [*path, _toml_key(key)]
-            lines.extend(["", f"[{'.'.join(sub)}]"])
-            _write_table(value, sub, lines)
-    for key, value in table.items():
-        if _is_table_array(value):
-            sub = [*path, _toml_key(key)]
-            for entry in value:
-                lines.extend(["", f"[[{'.'.join(sub)}]]"])
-                _write_table(entry, sub, lines)
-
-
-def to_toml(data: dict[str, Any]) -> str:
-    """TOML text of a model given as nested dicts and lists."""
-    lines: list[str] = []
-    _write_table(data, [], lines)
-    return "\n".join(lines) + "\n"
-
+# The library's TOML writer, which writes invalid models as well as valid ones.
+from flexloads.model.writing import to_toml
 
 # --------------------------------------------------------------------------------------
 # The small valid model: a fuselage root and a wing attached to it.
