@@ -21,11 +21,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from flexloads.model.schema import Aircraft
+from flexloads.model.schema import SURFACE_NAMES, Aircraft
 from flexloads.structure import Structure
 from flexloads.structure.beams import quadrature_weights
 
-CONTROL_NAMES = ("elevator", "aileron", "rudder")
+CONTROL_NAMES = SURFACE_NAMES  # the columns of the control increments dcl, dcm
 
 
 @dataclass(frozen=True)

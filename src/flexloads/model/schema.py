@@ -8,7 +8,7 @@ immutable input to the pipeline.
 from __future__ import annotations
 
 import math
-from typing import Annotated, ClassVar, Literal
+from typing import Annotated, ClassVar, Literal, get_args
 
 from pydantic import BaseModel, ConfigDict, Field, PlainValidator, model_validator
 
@@ -520,10 +520,17 @@ class ControlSurface(_Frozen):
         return self
 
 
+SurfaceName = Literal["elevator", "aileron", "rudder"]
+# The one list of control names: the surfaces a model file may define, and the inputs u of
+# the flight model in this order (the surfaces' deflections, then the throttle).
+SURFACE_NAMES: tuple[str, ...] = get_args(SurfaceName)
+CONTROL_NAMES: tuple[str, ...] = (*SURFACE_NAMES, "throttle")
+
+
 class Control(_Frozen):
     """A control: elevator, aileron or rudder, as strip increments."""
 
-    name: Literal["elevator", "aileron", "rudder"] = Field(
+    name: SurfaceName = Field(
         description="Which control (one of each at most)."
     )
     limit_deg: float = Field(25.0, gt=0.0, le=90.0, description="Deflection limit, ± (deg).")
