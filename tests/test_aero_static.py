@@ -21,7 +21,8 @@ def _wing(sections=200, torsion=12, sweep=0.0):
 
 
 def test_divergence_of_a_uniform_wing_is_the_classical_value():
-    # q_D = (π/2)² GJ / (a e c L²) (NOTES.md): the first torsion function is the exact mode.
+    # q_D = (π/2)² GJ / (a e c L²) (docs/validation.md): the first torsion function is the
+    # exact mode.
     q_D = (np.pi / 2) ** 2 * GJ / (A * E * C * L**2)
     result = divergence(_wing(), density=1.225, component="wing")
     assert result.dynamic_pressure == pytest.approx(q_D, rel=1e-9)

@@ -174,3 +174,22 @@ def test_a_module_in_no_layer_is_caught(tmp_path):
     assert found == [
         "src/flexloads/newthing.py: flexloads.newthing is in no layer of docs/architecture.md"
     ]
+
+
+# Files a user of the package does not have: the project's working notes outside the
+# repository. A comment or a page cites the fact itself or a page of docs/ instead.
+OUTSIDE_FILES = ("DESIGN.md", "NOTES.md", "shared/")
+
+
+def test_code_and_docs_cite_only_files_in_the_repository():
+    texts = [ROOT / "README.md"]
+    for folder in ("src", "docs", "tests", "benchmarks", "examples"):
+        texts += [p for p in (ROOT / folder).rglob("*") if p.suffix in {".py", ".md", ".toml"}]
+    found = [
+        f"{path.relative_to(ROOT)}:{number}: {line.strip()}"
+        for path in texts
+        if path != Path(__file__).resolve()
+        for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
+        if any(name in line for name in OUTSIDE_FILES)
+    ]
+    assert found == []

@@ -4,7 +4,7 @@ import pytest
 
 from flexloads.atmosphere import isa
 
-# ISA check values (ICAO Doc 7488 / ISO 2533 tables; ../shared/reference/NOTES.md).
+# ISA check values (ICAO Doc 7488 / ISO 2533 tables).
 # The 7000 m and 8000 m rows are by geometric height, the others geopotential.
 TABLE = [
     # altitude m, geometric?, T K, p Pa, rho kg/m³, a m/s
@@ -28,7 +28,7 @@ def test_isa_matches_the_standard_table(h, geometric, T, p, rho, a):
 
 
 def test_paper_flight_condition_derived_quantities():
-    # NOTES.md: 250 m/s at 7620 m is Mach 0.807, q = 17.15 kPa, EAS 167.4 m/s.
+    # From those values: 250 m/s at 7620 m is Mach 0.807, q = 17.15 kPa, EAS 167.4 m/s.
     air = isa(7620.0)
     assert 250.0 / air.speed_of_sound == pytest.approx(0.807, abs=5e-4)
     assert air.dynamic_pressure(250.0) == pytest.approx(17150.0, rel=1e-3)

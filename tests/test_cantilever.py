@@ -8,7 +8,7 @@ from flexloads.model import load_model, parse_model
 from flexloads.modes import solve_modes
 from flexloads.structure import build_structure
 
-# Clamped-free βL (Blevins 1979, Table 8-1; NOTES.md).
+# Clamped-free βL (Blevins 1979, Table 8-1).
 BETA_L = np.array([1.87510407, 4.69409113, 7.85475744])
 
 
@@ -77,7 +77,8 @@ def test_coupled_frequencies_converge_from_above_as_shape_functions_are_added():
 
 def test_free_free_beam_matches_closed_form():
     # The same beam unclamped (held by nothing but the free body axes at its root):
-    # its elastic modes are those of a free-free beam, βL = 4.7300, 7.8532 (NOTES.md).
+    # its elastic modes are those of a free-free beam, βL = 4.7300, 7.8532 (Blevins 1979,
+    # Table 8-1).
     # Clamped-free functions plus the rigid-body DOF span the free-free shapes slowly.
     model = parse_model(uniform_beam(sections=240, bending=12, torsion=2))
     modes = solve_modes(build_structure(model), count=6)

@@ -17,7 +17,7 @@ def test_gust_command_writes_time_histories_and_reports_peaks(tmp_path, capsys):
     document = json.loads(capsys.readouterr().out)
     data = xr.open_dataset(document["out"])
     assert float(data.time[-1]) == pytest.approx(3.0)
-    # The symmetric gust gives no lateral response (I_xy = 0): NOTES.md, Sec. IV.C.
+    # The symmetric gust gives no lateral response (I_xy = 0): the paper, Sec. IV.C.
     assert document["peaks"]["roll"] < 1e-9 and document["peaks"]["aileron"] < 1e-9
     assert document["stable"] is True  # the paper's LQR closes a stable loop
     assert document["peaks"]["pitch"] == pytest.approx(float(np.abs(data.pitch).max()))

@@ -6,7 +6,7 @@ import pytest
 from flexloads.structure.shapes import bending_shapes, clamped_free_roots, torsion_shapes
 
 # Clamped-free βL, Blevins, "Formulas for Natural Frequency and Mode Shape" (1979),
-# Table 8-1; also ../shared/reference/NOTES.md.
+# Table 8-1.
 PUBLISHED_BETA_L = [1.87510407, 4.69409113, 7.85475744, 10.99554073, 14.13716839]
 
 

@@ -29,7 +29,7 @@ def _divergence_pressure(aircraft):
 
 @pytest.mark.parametrize("offset", [-0.1, 0.05, 0.2])
 def test_moving_the_ea_alone_follows_the_classical_divergence_pressure(offset):
-    # q_D = (π/2)² GJ / (a e c L²), e the a.c.'s distance ahead of the e.a (NOTES.md).
+    # q_D = (π/2)² GJ / (a e c L²), e the a.c.'s distance ahead of the e.a (docs/validation.md).
     e = offset - AC
     q_D = (np.pi / 2) ** 2 * GJ / (A * e * C * L**2)
     moved = with_elastic_axis_offset(_wing(), offset, kinds=("wing",))

@@ -3,8 +3,8 @@ turbulence (CS-25.341(b), von Kármán).
 
 A discrete gust is a frozen field in inertial axes: the aircraft flies along +x and a
 strip at inertial x has penetrated s = x − x_front into it, so every strip meets the gust
-at its own time (the penetration delay). Facts and figures from CS-25.341 (metric) as
-summarized in ../shared/reference/NOTES.md.
+at its own time (the penetration delay). Figures from CS-25.341 (metric); their checks
+are in docs/validation.md.
 """
 
 from __future__ import annotations

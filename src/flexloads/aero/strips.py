@@ -1,4 +1,4 @@
-"""Quasi-steady strip aerodynamics (DESIGN.md §2).
+"""Quasi-steady strip aerodynamics (docs/trim.md).
 
 Each strip is a two-dimensional section at its aerodynamic centre. The air's velocity
 relative to the a.c., w = wind − v, with v = V_f + Ω_f × (r + Φ q) + Φ s the a.c.'s own

@@ -8,10 +8,10 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
-# Eq. (18) weights of the paper (NOTES.md).
 from flexloads.dynamics.linearize import LinearModel
 
-# Eq. (18) weights of the paper (NOTES.md).
+# Eq. (18) weights of the paper: Q = 250 I on the rigid-body displacements,
+# R = diag[1e5, 1e5, 1e5, 1e6] on [elevator, aileron, rudder, throttle] (docs/dynamics.md).
 PAPER_Q_RIGID = 250.0
 
 

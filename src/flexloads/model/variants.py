@@ -20,7 +20,7 @@ def with_elastic_axis_offset(
 
     The paper's Table 2 study: case 1 is −0.030 m (30 mm ahead of the r.a), case 2 zero,
     case 3 +0.030 m (behind), on every such surface, left and right alike (chordwise
-    offsets are positive aft on both sides; NOTES.md).
+    offsets are positive aft on both sides; docs/theory.md).
 
     Parameters
     ----------

@@ -5,7 +5,7 @@ vectors in body axes: ``span`` along its r.a (root to tip), ``aft`` the chordwis
 direction in which offsets are positive (aft on a lifting surface, starboard on a
 fuselage beam), and ``normal`` the direction of positive bending (up on a wing). The
 triad is right-handed on one side of the aircraft and left-handed on the other; that is
-what makes the same sign rules hold on a left and a right wing (DESIGN.md §3).
+what makes the same sign rules hold on a left and a right wing (docs/theory.md, Axes).
 """
 
 from __future__ import annotations

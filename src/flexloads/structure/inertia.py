@@ -3,7 +3,7 @@
 Each section is a node at its c.g. and each point mass a node of its own. With
 V = [V_f, Ω_f, s] the node velocity in body axes is
 v_n = V_f + Ω_f × (r_n + Φ_n q) + Φ_n s and its angular velocity ω_n = Ω_f + Θ_n s
-(DESIGN.md §2), so T = ½ Σ m_n v_n·v_n + ω_nᵀ J_n ω_n = ½ Vᵀ M(q) V with
+(docs/theory.md), so T = ½ Σ m_n v_n·v_n + ω_nᵀ J_n ω_n = ½ Vᵀ M(q) V with
 M(q) = Σ m_n A_nᵀ A_n + B_nᵀ J_n B_n, A_n = [I, −(r_n + Φ_n q)~, Φ_n], B_n = [0, I, Θ_n].
 """
 
