@@ -22,7 +22,7 @@ from flexloads.dynamics.eom import build_flight_model
 from flexloads.dynamics.gust_inputs import strip_delays_along_path, strip_gust_inputs
 from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
-from flexloads.gust import OneMinusCosineGust
+from flexloads.gust import OneMinusCosineGust, front_ahead_of
 from flexloads.model import load_model
 from flexloads.outputs import response_outputs
 from flexloads.results import gust_response_dataset
@@ -54,7 +54,7 @@ def main() -> None:
     # Gust: 8 s at 5 ms, the paper's gust.
     dt = 0.005
     times = np.arange(0.0, 8.0 + dt / 2, dt)
-    front = float(model.strips.position[:, 0].max()) + 1.0
+    front = front_ahead_of(model.strips.position)
     gust = OneMinusCosineGust.lasting(5.0, 4.0, 250.0, front=front)
     t_inputs, w = _best_of(lambda: strip_gust_inputs(model, result, gust, times + dt / 2))
     t_sim, states = _best_of(lambda: simulate_linear(closed, linear.E, w, dt))

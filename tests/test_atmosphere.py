@@ -2,7 +2,7 @@
 
 import pytest
 
-from flexloads.atmosphere import isa
+from flexloads.atmosphere import air_density, isa
 
 # ISA check values (ICAO Doc 7488 / ISO 2533 tables).
 # The 7000 m and 8000 m rows are by geometric height, the others geopotential.
@@ -33,6 +33,22 @@ def test_paper_flight_condition_derived_quantities():
     assert 250.0 / air.speed_of_sound == pytest.approx(0.807, abs=5e-4)
     assert air.dynamic_pressure(250.0) == pytest.approx(17150.0, rel=1e-3)
     assert air.equivalent_airspeed(250.0) == pytest.approx(167.4, abs=0.1)
+
+
+def test_eas_and_tas_convert_both_ways_by_the_isa_density():
+    # 7620 m: ρ = 0.5490 kg/m³, so 250 m/s TAS is 250·√(0.5490/1.225) = 167.4 m/s EAS.
+    air = isa(7620.0)
+    assert air.density == pytest.approx(0.5490, rel=1e-3)  # as the table's check
+    assert air.true_airspeed(167.4) == pytest.approx(250.0, abs=0.1)
+    assert air.true_airspeed(air.equivalent_airspeed(250.0)) == pytest.approx(250.0, rel=1e-14)
+    sea_level = isa(0.0)
+    assert sea_level.density == pytest.approx(1.225, rel=1e-4)
+    assert sea_level.true_airspeed(100.0) == pytest.approx(100.0, rel=1e-4)
+
+
+def test_density_given_overrides_isa():
+    assert air_density(7620.0) == isa(7620.0).density
+    assert air_density(7620.0, 1.1) == 1.1
 
 
 @pytest.mark.parametrize("h", [-1.0, 20001.0, float("nan")])

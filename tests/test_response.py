@@ -14,7 +14,12 @@ from flexloads.dynamics.eom import build_flight_model, velocities
 from flexloads.dynamics.gust_inputs import strip_gust_inputs
 from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
-from flexloads.gust import OneMinusCosineGust, continuous_turbulence_intensity, von_karman_psd
+from flexloads.gust import (
+    OneMinusCosineGust,
+    continuous_turbulence_intensity,
+    front_ahead_of,
+    von_karman_psd,
+)
 from flexloads.model import load_model
 from flexloads.outputs import response_outputs
 from flexloads.response import control_limit_report, fly_gust, peak_responses, turbulence_dataset
@@ -200,7 +205,7 @@ def test_turbulence_command_rejects_bad_options_in_one_line(argv, message, capsy
 
 def test_gust_dataset_tip_motions_are_the_beams_deflection_and_twist(twinjet_case):
     model, result, linear, gain = twinjet_case
-    gust = OneMinusCosineGust(5.0, 60.0, front=float(model.strips.position[:, 0].max()) + 1.0)
+    gust = OneMinusCosineGust(5.0, 60.0, front=front_ahead_of(model.strips.position))
     data = fly_gust(model, result, linear, gust, np.arange(0.0, 1.0, 0.005), gain=gain)
     k = int(np.argmax(np.abs(data.tip_deflection.sel(component="right_wing").values)))
     q = data.elastic.values[k]
@@ -214,7 +219,7 @@ def test_gust_dataset_tip_motions_are_the_beams_deflection_and_twist(twinjet_cas
 
 def test_papers_procedure_keeps_its_two_orders_apart(twinjet_case):
     model, result, linear, gain = twinjet_case
-    gust = OneMinusCosineGust(5.0, 60.0, front=float(model.strips.position[:, 0].max()) + 1.0)
+    gust = OneMinusCosineGust(5.0, 60.0, front=front_ahead_of(model.strips.position))
     data = fly_gust(model, result, linear, gust, np.arange(0.0, 1.0, 0.005), "paper", gain)
     # x = x⁽⁰⁾ + x⁽¹⁾ (Eq. (20)): angles and (linear) tip motions add up exactly.
     for name in ("pitch", "roll", "tip_deflection", "tip_twist"):
@@ -235,7 +240,7 @@ def test_pitch_rate_is_the_derivative_of_the_pitch_angle(twinjet_case):
     # first-order state sample by sample would miss this by 0.5 deg/s (13 %): its second-
     # order terms carry V₀ = 250 m/s and are not small.
     model, result, linear, gain = twinjet_case
-    gust = OneMinusCosineGust(5.0, 60.0, front=float(model.strips.position[:, 0].max()) + 1.0)
+    gust = OneMinusCosineGust(5.0, 60.0, front=front_ahead_of(model.strips.position))
     times = np.arange(0.0, 1.0, 0.002)
     data = fly_gust(model, result, linear, gust, times, gain=gain)
     derivative = np.gradient(data.pitch.values, times)

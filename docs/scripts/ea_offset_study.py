@@ -28,7 +28,7 @@ from flexloads.control.lqr import lqr_gain, paper_weights
 from flexloads.dynamics.eom import build_flight_model
 from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
-from flexloads.gust import OneMinusCosineGust
+from flexloads.gust import OneMinusCosineGust, front_ahead_of
 from flexloads.model import load_model
 from flexloads.model.variants import with_elastic_axis_offset
 from flexloads.response import fly_gust, peak_responses
@@ -60,7 +60,7 @@ def case(aircraft, paper_procedure: bool = False) -> dict[str, float]:
     result = trim(model, TrimCondition(250.0, 7620.0))
     linear = linearize(model, result)
     gain = lqr_gain(linear.A, linear.B, *paper_weights(linear))
-    front = float(model.strips.position[:, 0].max()) + 1.0
+    front = front_ahead_of(model.strips.position)
     gust = OneMinusCosineGust.lasting(5.0, 4.0, 250.0, front=front)
     dt = 0.005
     times = np.arange(0.0, 8.0 + dt / 2, dt)

@@ -74,7 +74,42 @@ class Atmosphere:
         float
             Equivalent airspeed (m/s).
         """
-        return airspeed * np.sqrt(self.density / SEA_LEVEL_DENSITY)
+        return airspeed * float(np.sqrt(self.density / SEA_LEVEL_DENSITY))
+
+    def true_airspeed(self, equivalent: float) -> float:
+        """TAS = EAS·√(ρ₀/ρ) (m/s): the inverse of `equivalent_airspeed`.
+
+        CS-25 gives its design gust velocities in EAS; the strips feel the TAS.
+
+        Parameters
+        ----------
+        equivalent : float
+            Equivalent airspeed (m/s).
+
+        Returns
+        -------
+        float
+            True airspeed (m/s).
+        """
+        return equivalent / float(np.sqrt(self.density / SEA_LEVEL_DENSITY))
+
+
+def air_density(altitude: float, density: float | None = None) -> float:
+    """The air density of a run: `density` where given, else ISA's at `altitude`.
+
+    Parameters
+    ----------
+    altitude : float
+        Geopotential altitude (m), 0 to 20 km.
+    density : float, optional
+        A density that overrides the atmosphere (kg/m³), e.g. a flutter sweep's.
+
+    Returns
+    -------
+    float
+        Density (kg/m³).
+    """
+    return isa(altitude).density if density is None else float(density)
 
 
 def _troposphere(h: float) -> tuple[float, float]:

@@ -100,6 +100,38 @@ def design_gust_velocity(reference: float, alleviation: float, gradient: float) 
     return reference * alleviation * (gradient / 107.0) ** (1.0 / 6.0)
 
 
+FRONT_CLEARANCE = 1.0  # m, between the foremost strip and a discrete gust's front at t = 0
+
+
+def front_ahead_of(strip_x: ArrayLike, clearance: float = FRONT_CLEARANCE) -> float:
+    """Where to put a discrete gust's front at t = 0: just ahead of the foremost strip.
+
+    Every strip then starts in still air, so a response starts from the trimmed state and
+    its first instants are quiet, and the gust meets each strip at its own time (the
+    nose first). Strip positions are usually the undeformed layout in body axes; the
+    trimmed aircraft's pitch and elastic deflection move the strips by centimetres, so
+    a front placed exactly at the foremost strip could already be inside it. The 1 m
+    clearance keeps every strip clear of it and costs only 1 m / V of still air before
+    the gust arrives (4 ms at 250 m/s); a larger value only delays the response.
+
+    Parameters
+    ----------
+    strip_x : array_like, shape (n,) or (n, 3)
+        Inertial x of the strips at t = 0 (m), or their positions, x in the first column
+        (e.g. ``FlightModel.strips.position``).
+    clearance : float, optional
+        Distance ahead of the foremost strip (m), 1 m by default.
+
+    Returns
+    -------
+    float
+        The front's inertial x (m), for `OneMinusCosineGust.front`.
+    """
+    x = np.asarray(strip_x, dtype=float)
+    x = x[:, 0] if x.ndim == 2 else x
+    return float(x.max()) + clearance
+
+
 @dataclass(frozen=True)
 class OneMinusCosineGust:
     """A discrete 1-cosine gust, U(s) = (U/2)(1 − cos(π s / H)) for 0 ≤ s ≤ 2H.

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from flexloads.atmosphere import isa
+from flexloads.atmosphere import air_density, isa
 from flexloads.cli.common import (
     ASF_COUNT,
     FIX_ANGLE_LIMIT,
@@ -258,12 +258,10 @@ def _speed_of_sound(args: argparse.Namespace) -> float:
 
 def _density_of(args: argparse.Namespace) -> float:
     # --density, checked before any work, or ISA's at --altitude.
-    if args.density is None:
-        return isa(args.altitude).density
-    if not 0 < args.density <= MAX_DENSITY:  # NaN fails too
+    if args.density is not None and not 0 < args.density <= MAX_DENSITY:  # NaN fails too
         raise ModelError("command line", "--density", f"{args.density:g} is outside "
                          f"(0, {MAX_DENSITY:g}] kg/m³ (ISA sea level: 1.225)")  # fmt: skip
-    return args.density
+    return air_density(args.altitude, args.density)
 
 
 def _sweep_speeds(args: argparse.Namespace) -> np.ndarray:
@@ -526,11 +524,9 @@ def _write_sweep(
     if not args.out:
         return None
     attrs = {"model": model.aircraft.name, "sweep": what}
-    if args.density is not None:
-        attrs["density_kg_m3"] = args.density
-    else:
+    if args.density is None:
         attrs["altitude_m"] = args.altitude
-        attrs["density_kg_m3"] = isa(args.altitude).density
+    attrs["density_kg_m3"] = air_density(args.altitude, args.density)
     if args.ea_offset is not None:
         attrs["ea_offset_m"] = args.ea_offset
     if args.free:

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from flexloads.atmosphere import SEA_LEVEL_DENSITY, isa
+from flexloads.atmosphere import isa
 from flexloads.cli.common import (
     FLIGHT_PROFILE_FACTOR,
     GUST_AMPLITUDE,
@@ -35,6 +35,7 @@ from flexloads.gust import (
     OneMinusCosineGust,
     continuous_turbulence_intensity,
     design_gust_velocity,
+    front_ahead_of,
     reference_gust_velocity,
 )
 from flexloads.model import ModelError
@@ -181,8 +182,7 @@ def _case_attrs(args: argparse.Namespace, model: FlightModel, description: str) 
 
 
 def _gust_of(args: argparse.Namespace, model: FlightModel) -> tuple[OneMinusCosineGust, str]:
-    # The gust's front just ahead of the foremost strip, so every strip starts in still air.
-    front = float(model.strips.position[:, 0].max()) + 1.0
+    front = front_ahead_of(model.strips.position)
     direction = "lateral" if args.lateral else "vertical"
     if args.cs25:
         if args.gradient is None:
@@ -192,7 +192,7 @@ def _gust_of(args: argparse.Namespace, model: FlightModel) -> tuple[OneMinusCosi
             eas = design_gust_velocity(reference_gust_velocity(args.altitude), fg, args.gradient)
         except ValueError as exc:
             raise ModelError("command line", "--gradient", str(exc)) from None
-        tas = eas / np.sqrt(isa(args.altitude).density / SEA_LEVEL_DENSITY)
+        tas = isa(args.altitude).true_airspeed(eas)
         gust = OneMinusCosineGust(tas, args.gradient, front=front, direction=direction)
         return (
             gust,
