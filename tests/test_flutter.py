@@ -83,16 +83,13 @@ def test_flutter_command_json(tmp_path, capsys, sweep):
     assert main(["flutter", str(path), "--speeds", "bad"]) == 2
 
 
-def test_free_aircraft_sweep_tracks_the_trimmed_eigenvalues():
-    from flexloads.dynamics.linearize import linearize
-    from flexloads.dynamics.trim import TrimCondition, trim
-    from flexloads.model import load_model
+def test_free_aircraft_sweep_tracks_the_trimmed_eigenvalues(twinjet_model, twinjet_linear):
     from flexloads.stability.free_aircraft import free_aircraft_sweep
 
-    model = build_flight_model(load_model("twinjet"))
+    model = twinjet_model
     speeds = np.array([240.0, 245.0, 250.0])
     result = free_aircraft_sweep(model, speeds, 7620.0)
-    direct = np.linalg.eigvals(linearize(model, trim(model, TrimCondition(250.0, 7620.0))).A)
+    direct = np.linalg.eigvals(twinjet_linear.A)
     np.testing.assert_allclose(np.sort_complex(result.eigenvalues[-1]), np.sort_complex(direct),
                                atol=1e-8 * np.abs(direct).max())  # fmt: skip
     assert result.unstable_from is None  # the twin-jet is stable over this range

@@ -13,14 +13,11 @@ from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
 from flexloads.gust import OneMinusCosineGust
 from flexloads.mass_properties import mass_properties
-from flexloads.model import load_model
 
 
 @pytest.fixture(scope="module")
-def twinjet():
-    model = build_flight_model(load_model("twinjet"))
-    result = trim(model, TrimCondition(250.0, 7620.0))
-    return model, result, linearize(model, result)
+def twinjet(twinjet_model, twinjet_trim, twinjet_linear):
+    return twinjet_model, twinjet_trim, twinjet_linear
 
 
 def _central_difference(f, x0, j, h):

@@ -48,10 +48,10 @@ def test_linear_gust_responses_converge_to_the_nonlinear_one(flexible_two_surfac
         assert values[-1] < 1e-3, name
 
 
-def test_symmetric_gust_on_a_symmetric_aircraft_has_no_lateral_response():
-    model = build_flight_model(load_model("twinjet"))
-    result = trim(model, TrimCondition(250.0, 7620.0))
-    linear = linearize(model, result)
+def test_symmetric_gust_on_a_symmetric_aircraft_has_no_lateral_response(
+    twinjet_model, twinjet_trim, twinjet_linear
+):
+    model, result, linear = twinjet_model, twinjet_trim, twinjet_linear
     dt = 0.005
     times = np.arange(0.0, 2.0, dt)
     w = strip_gust_inputs(model, result, OneMinusCosineGust(5.0, 60.0, front=20.0), times)

@@ -131,10 +131,10 @@ def test_trim_command_bad_input(argv, needle, capsys):
     assert len(err.strip().splitlines()) == 1 and needle in err
 
 
-def test_climb_needs_the_thrust_of_weight_times_sin_gamma():
-    model = build_flight_model(load_model("twinjet"))
+def test_climb_needs_the_thrust_of_weight_times_sin_gamma(twinjet_model, twinjet_trim):
+    model = twinjet_model
     weight = model.structure.M0[0, 0] * model.gravity
-    level = trim(model, TrimCondition(250.0, 7620.0))
+    level = twinjet_trim
     climb = trim(model, TrimCondition(250.0, 7620.0, flight_path_deg=2.0))
     thrust = model.engine_max.sum()
     extra = (climb.values["throttle"] - level.values["throttle"]) * thrust
@@ -152,8 +152,8 @@ def test_fixed_throttle_with_free_flight_path_finds_the_climb_angle():
     assert found.values["pitch"] == pytest.approx(climb.values["pitch"], abs=1e-6)
 
 
-def test_pull_up_lift_is_load_factor_times_weight():
-    model = build_flight_model(load_model("twinjet"))
+def test_pull_up_lift_is_load_factor_times_weight(twinjet_model, twinjet_trim):
+    model = twinjet_model
     weight = model.structure.M0[0, 0] * model.gravity
     result = trim(model, TrimCondition(250.0, 7620.0, load_factor=2.5))
     F, _, _ = generalized_forces(model, result.angles, result.V, result.q, result.controls,
@@ -162,7 +162,7 @@ def test_pull_up_lift_is_load_factor_times_weight():
     theta = np.radians(result.values["pitch"])
     normal = -np.sin(theta) * F[0] + np.cos(theta) * F[2]
     assert -normal == pytest.approx(2.5 * weight, rel=1e-3)
-    level = trim(model, TrimCondition(250.0, 7620.0))
+    level = twinjet_trim
     tip = [model.structure.beam("right_wing").deflection_and_twist(r.q)[0][-1]
            for r in (level, result)]  # fmt: skip
     assert tip[1] > 2.0 * tip[0]  # the wing bends about n times as much
@@ -218,9 +218,9 @@ def test_an_asymmetric_aircraft_trims_with_its_lateral_variables_freed():
         trim(model, TrimCondition(250.0, 7620.0, fixed={"bank": 0.0}))
 
 
-def test_a_symmetric_aircraft_trims_with_bank_fixed_as_before():
-    model = build_flight_model(load_model("twinjet"))
-    result = trim(model, TrimCondition(250.0, 7620.0))
+def test_a_symmetric_aircraft_trims_with_bank_fixed_as_before(twinjet_model, twinjet_trim):
+    model = twinjet_model
+    result = twinjet_trim
     assert result.freed == () and result.values["bank"] == 0.0
     # the same solve as with bank fixed explicitly (the trim before lateral freeing)
     fixed = trim(model, TrimCondition(250.0, 7620.0, fixed={"bank": 0.0}))
