@@ -24,7 +24,7 @@ from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
 from flexloads.gust import OneMinusCosineGust, front_ahead_of
 from flexloads.model import load_model
-from flexloads.outputs import response_outputs
+from flexloads.outputs import output_histories, response_outputs
 from flexloads.results import gust_response_dataset
 from flexloads.simulate import simulate_linear
 from flexloads.spectral import frequency_grid, frequency_response
@@ -61,8 +61,9 @@ def main() -> None:
     controls, at_origin = -states @ gain.T, w[:, 0]
 
     def dataset(exact):
-        return gust_response_dataset(model, times, linear.x0, states, controls, at_origin, {},
-                                     exact_velocities=exact)  # fmt: skip
+        n, names = model.n_elastic, model.structure.coordinate_names[6:]
+        outputs = output_histories(model, linear.x0, states, controls, exact=exact)
+        return gust_response_dataset(times, outputs, states[:, 6 : 6 + n], names, at_origin, {})
 
     t_first, _ = _best_of(lambda: dataset(False))
     t_exact, _ = _best_of(lambda: dataset(True), repeat=1)

@@ -60,39 +60,6 @@ def test_gust_command_reports_control_deflections_and_rates_against_limits(capsy
     assert elevator["exceeded"] == (elevator["peak_deg"] > 25.0 or too_fast)
 
 
-def test_linear_model_exports(tmp_path):
-    import control
-
-    from flexloads.dynamics.eom import build_flight_model
-    from flexloads.dynamics.linearize import linearize
-    from flexloads.dynamics.trim import TrimCondition, trim
-    from flexloads.export import to_statespace
-    from flexloads.model import load_model
-    from flexloads.results import save_linear_model
-
-    model = build_flight_model(load_model("twinjet"))
-    linear = linearize(model, trim(model, TrimCondition(250.0, 7620.0)))
-    save_linear_model(linear, str(tmp_path / "twinjet.npz"))
-    saved = np.load(tmp_path / "twinjet.npz")
-    np.testing.assert_array_equal(saved["A"], linear.A)
-    for name in ("B", "E", "E_lateral", "x0", "u0", "drift"):
-        np.testing.assert_array_equal(saved[name], getattr(linear, name))
-    system = to_statespace(linear)
-    assert isinstance(system, control.StateSpace)
-    assert system.ninputs == 4 + 2 * linear.E.shape[1] and system.nstates == 76
-    # The same system: python-control's poles are A's eigenvalues.
-    np.testing.assert_allclose(np.sort_complex(system.poles()),
-                               np.sort_complex(np.linalg.eigvals(linear.A)), atol=1e-6)  # fmt: skip
-    # The reduced model exports too (the paper's 24 DOF).
-    from flexloads.dynamics.reduction import reduce_linear_model
-    from flexloads.modes import reduce_model, solve_modes
-
-    result = trim(model, TrimCondition(250.0, 7620.0))
-    basis = reduce_model(model.structure, solve_modes(model.structure, count=18), 18).basis
-    reduced = to_statespace(reduce_linear_model(model, result, linear, basis), gust_columns=False)
-    assert reduced.nstates == 48 and reduced.ninputs == 4
-
-
 def test_papers_procedure_runs_and_differs_from_direct_under_control(capsys):
     peaks = {}
     for method in ("direct", "paper"):

@@ -105,3 +105,109 @@ def test_bad_lqr_weights_get_one_line(argv, needle, capsys):
     assert main(["gust", "twinjet", "--time", "0.1", *argv]) == 2
     err = capsys.readouterr().err
     assert needle in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.fixture(scope="module")
+def twinjet_linear():
+    model = build_flight_model(load_model("twinjet"))
+    result = trim(model, TrimCondition(250.0, 7620.0))
+    return model, result, linearize(model, result)
+
+
+def test_linear_model_exports(tmp_path, twinjet_linear):
+    import control
+
+    from flexloads.dynamics.reduction import reduce_linear_model
+    from flexloads.export import to_statespace
+    from flexloads.modes import reduce_model, solve_modes
+    from flexloads.results import save_linear_model
+
+    model, result, linear = twinjet_linear
+    names = model.structure.coordinate_names
+    save_linear_model(linear, tmp_path / "twinjet.npz", names)
+    saved = np.load(tmp_path / "twinjet.npz")
+    np.testing.assert_array_equal(saved["A"], linear.A)
+    for name in ("B", "E", "E_lateral", "x0", "u0", "drift"):
+        np.testing.assert_array_equal(saved[name], getattr(linear, name))
+    system = to_statespace(model, linear)
+    assert isinstance(system, control.StateSpace)
+    assert system.ninputs == 4 + 2 * linear.E.shape[1] and system.nstates == 76
+    # The same system: python-control's poles are A's eigenvalues.
+    np.testing.assert_allclose(np.sort_complex(system.poles()),
+                               np.sort_complex(np.linalg.eigvals(linear.A)), atol=1e-6)  # fmt: skip
+    # The reduced model exports too (the paper's 24 DOF).
+    basis = reduce_model(model.structure, solve_modes(model.structure, count=18), 18).basis
+    reduced = reduce_linear_model(model, result, linear, basis)
+    small = to_statespace(model, linear, reduced, gust_columns=False)
+    assert small.nstates == 48 and small.ninputs == 4
+
+
+def test_signal_names_are_what_python_control_accepts():
+    import control
+
+    from flexloads.outputs import signal_name, signal_names
+
+    cases = {"q:wing.torsion.2": "q_wing_torsion_2", "tip_deflection/right_wing":
+             "tip_deflection_right_wing", "q:ASF 7": "q_ASF_7", "p:Omega_x": "p_Omega_x",
+             "pitch": "pitch", "w_12": "w_12", "a..b__c": "a_b_c"}  # fmt: skip
+    for name, expected in cases.items():
+        assert signal_name(name) == expected
+    # The raw names are what python-control refuses: the reason for the map.
+    one = (np.eye(1), np.eye(1), np.eye(1), np.zeros((1, 1)))
+    with pytest.raises(ValueError, match="not allowed"):
+        control.ss(*one, inputs=["q:wing.torsion.2"])
+    assert signal_name("-roll") == "roll"  # a leading '-' is a sign in its connection specs
+    with pytest.raises(ValueError, match="both become"):
+        signal_names(["q:a.b", "q:a_b"])
+    with pytest.raises(ValueError, match="no signal name"):
+        signal_name("::")
+
+
+def test_statespace_signals_are_named_and_indexable(twinjet_linear):
+    import control
+
+    from flexloads.export import to_statespace
+    from flexloads.outputs import output_matrix
+    from flexloads.spectral import frequency_response
+
+    model, _, linear = twinjet_linear
+    system = to_statespace(model, linear)
+    assert system.state_labels[:6] == ["R_x", "R_y", "R_z", "roll", "pitch", "yaw"]
+    assert "q_right_wing_torsion_2" in system.state_labels
+    assert system.state_labels[-1] == "p_fin_torsion_2"
+    assert system.input_labels[:5] == ["elevator", "aileron", "rudder", "throttle", "w_0"]
+    assert system.input_labels[-1] == f"w_lateral_{linear.E.shape[1] - 1}"
+    assert "tip_twist_right_wing" in system.output_labels
+    # Indexing by name picks the registry's rows: the elevator output is the input in deg,
+    # the pitch rate's response to one strip's gust is the spectra's H (no delay, one strip).
+    elevator = system["elevator", "elevator"]
+    assert elevator.D[0, 0] == pytest.approx(np.degrees(1.0)) and not np.any(elevator.C)
+    channel = system["pitch_rate", "w_3"]
+    omega = np.array([0.5, 3.0, 20.0])
+    matrix = output_matrix(model, linear.x0)
+    H = frequency_response(linear.A, linear.E[:, [3]], matrix.C[[matrix.names.index("pitch_rate")]],
+                           np.zeros(1), omega, method="solve")  # fmt: skip
+    ours = control.frequency_response(channel, omega)
+    np.testing.assert_allclose(np.squeeze(ours.complex), H[:, 0], rtol=1e-9)
+
+
+def test_cli_and_library_write_one_npz_layout(tmp_path, capsys, twinjet_linear):
+    from flexloads.dynamics.gust_inputs import strip_delays_along_path
+    from flexloads.results import save_linear_model
+
+    model, result, linear = twinjet_linear
+    path = tmp_path / "cli.npz"
+    assert main(["linearize", "twinjet", "--out", str(path)]) == 0
+    capsys.readouterr()
+    G = lqr_gain(linear.A, linear.B, *paper_weights(linear))
+    names, delays = model.structure.coordinate_names, strip_delays_along_path(model, result)
+    library = save_linear_model(linear, tmp_path / "library.npz", names, gain=G,
+                                strip_delay=delays)  # fmt: skip
+    with np.load(path) as cli, np.load(library) as ours:
+        arrays = set(ours.files)
+        assert arrays <= set(cli.files)
+        # The CLI adds only its case description (the attributes) to the library's layout.
+        assert set(cli.files) - arrays == {"model", "airspeed_m_s", "altitude_m", "lqr_q_rigid",
+                                           "lqr_r", "perturbation"}  # fmt: skip
+        for name in arrays - {"G"}:
+            np.testing.assert_array_equal(cli[name], ours[name], err_msg=name)

@@ -2,6 +2,7 @@
 control-limit reports, and the ``flexloads turbulence`` command."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -21,7 +22,7 @@ from flexloads.gust import (
     von_karman_psd,
 )
 from flexloads.model import load_model
-from flexloads.outputs import response_outputs
+from flexloads.outputs import output_registry, response_outputs
 from flexloads.response import control_limit_report, fly_gust, peak_responses, turbulence_dataset
 from flexloads.simulate import simulate_linear
 
@@ -76,6 +77,58 @@ def test_output_rows_are_the_linearized_rates_and_tip_motions(twinjet_case):
     np.testing.assert_allclose(outputs.row("elevator"), -np.degrees(gain[0]))
     np.testing.assert_allclose(outputs.row("throttle"), -gain[3])
     assert "elevator" not in response_outputs(model, linear).names  # open loop: no controls
+
+
+# What a units library needs to read our unit strings: pint's and UDUNITS' spellings of the
+# symbols we use, products by space or '*', quotients by '/', integer powers by '^' or '**'.
+# A small whitelist instead of a dependency; pint, where installed, must agree.
+_UNIT_SYMBOLS = {"1", "m", "s", "deg", "rad", "kg", "N", "Pa", "Hz"}
+_UNIT = re.compile(r"^(?P<symbol>[A-Za-z]+|1)((\^|\*\*)-?\d+)?$")
+
+
+def _parses_as_a_unit(text):
+    factors = [f for part in text.split("/") for f in re.split(r"\s+|(?<!\*)\*(?!\*)", part)]
+    if not text or any(not f for f in text.split("/")):
+        return False
+    return all((m := _UNIT.match(f)) and m["symbol"] in _UNIT_SYMBOLS for f in factors if f)
+
+
+def test_unit_parser_whitelist_is_not_a_pass_through():
+    for good in ("deg", "deg/s", "m", "m/s", "1", "N m", "m/s^2", "kg*m**2"):
+        assert _parses_as_a_unit(good), good
+    for bad in ("degrees per second", "m/", "deg/s/", "-", "N.m", "m/s²", "x[0]", ""):
+        assert not _parses_as_a_unit(bad), bad
+
+
+def test_every_registered_output_has_a_parsable_unit_and_reaches_each_consumer(twinjet_case):
+    # One registry feeds the time-domain Dataset and the spectra: the same names, the same
+    # units, and nothing else reported.
+    model, result, linear, gain = twinjet_case
+    registry = output_registry(model)
+    names = [o.name for o in registry]
+    assert len(set(names)) == len(names)
+    for output in registry:
+        assert _parses_as_a_unit(output.unit), (output.name, output.unit)
+        assert output.description
+    try:
+        import pint
+    except ImportError:
+        pint = None
+    if pint is not None:
+        registry_units = pint.UnitRegistry()
+        for output in registry:
+            registry_units.Unit(output.unit)
+    spectra = turbulence_dataset(model, result, linear, 1.0, gain=gain, omega=np.array([1.0]))
+    assert list(spectra.output.values) == names
+    assert list(spectra.units.values) == [o.unit for o in registry]
+    gust = OneMinusCosineGust(1.0, 20.0, front=10.0)
+    data = fly_gust(model, result, linear, gust, np.arange(0.0, 0.02, 0.01), gain=gain)
+    for output in registry:
+        quantity, _, component = output.name.partition("/")
+        assert data[quantity].attrs["units"] == output.unit, output.name
+        if component:
+            assert component in data.component.values
+    assert list(data.component.values) == [b.name for b in model.structure.beams]
 
 
 @pytest.mark.parametrize("frequency_hz", [0.3, 6.0])
@@ -201,20 +254,6 @@ def test_turbulence_command_rejects_bad_options_in_one_line(argv, message, capsy
     assert main(["turbulence", "twinjet", *argv]) == 2
     err = capsys.readouterr().err
     assert message in err and len(err.strip().splitlines()) == 1
-
-
-def test_gust_dataset_tip_motions_are_the_beams_deflection_and_twist(twinjet_case):
-    model, result, linear, gain = twinjet_case
-    gust = OneMinusCosineGust(5.0, 60.0, front=front_ahead_of(model.strips.position))
-    data = fly_gust(model, result, linear, gust, np.arange(0.0, 1.0, 0.005), gain=gain)
-    k = int(np.argmax(np.abs(data.tip_deflection.sel(component="right_wing").values)))
-    q = data.elastic.values[k]
-    for beam in model.structure.beams:
-        deflection, twist = beam.deflection_and_twist(q, np.array([beam.component.length]))
-        at = {"component": beam.name, "time": data.time.values[k]}
-        assert float(data.tip_deflection.sel(at)) == pytest.approx(deflection[0], abs=1e-15)
-        assert float(data.tip_twist.sel(at)) == pytest.approx(np.degrees(twist[0]), abs=1e-13)
-    assert float(np.abs(data.tip_deflection.sel(component="right_wing")).max()) > 1e-3
 
 
 def test_papers_procedure_keeps_its_two_orders_apart(twinjet_case):

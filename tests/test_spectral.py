@@ -152,3 +152,31 @@ def test_a_defective_state_matrix_falls_back_to_solving():
     # a-posteriori check is for.
     modal = frequency_response(A, E, C, np.zeros(1), omega, method="modal")
     assert not np.allclose(modal[:, 0], H[:, 0], rtol=1e-6)
+
+
+@pytest.mark.parametrize("method", ["auto", "modal", "solve"])
+def test_a_direct_gust_part_adds_to_the_state_part_in_phase(method):
+    # y = ẋ of ẋ = −a x + w: y = C x + F w with C = −a, F = 1, so H = iω/(iω + a) in closed
+    # form; the F part of an output (station loads feel the gust directly) must add to the
+    # state part with its phase, not in magnitude. Two strips, the second 0.3 s behind.
+    from flexloads.spectral import frequency_response
+
+    a, tau = 2.0, 0.3
+    A, E = np.array([[-a]]), np.array([[1.0, 1.0]])
+    C, F = np.array([[-a]]), np.array([[1.0, 1.0]])
+    omega = np.array([0.0, 0.1, 2.0, 30.0])
+    H = frequency_response(A, E, C, np.array([0.0, tau]), omega, method=method, F=F)
+    expected = 1j * omega / (1j * omega + a) * (1.0 + np.exp(-1j * omega * tau))
+    np.testing.assert_allclose(H[:, 0], expected, rtol=1e-12, atol=1e-15)
+
+
+def test_an_output_equal_to_the_gust_has_a_bar_one():
+    # C = 0, F = 1: the output is the gust itself, so σ_y/σ_w is 1 whatever A is (less what
+    # the grid leaves out of the von Kármán spectrum's integral: quad over the same range).
+    A, E = np.array([[-1.0]]), np.array([[1.0]])
+    V = 200.0
+    result = turbulence_response(A, E, np.zeros((1, 1)), np.zeros(1), V, F=np.ones((1, 1)))
+    low, high = result.omega[0], result.omega[-1]
+    inside, _ = quad(lambda w: von_karman_psd(w / V) / V, low, high, limit=400, points=[1, 10])
+    assert result.A_bar[0] == pytest.approx(np.sqrt(inside), rel=1e-4)
+    assert result.A_bar[0] == pytest.approx(1.0, rel=2e-2)

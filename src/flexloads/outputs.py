@@ -1,42 +1,252 @@
-"""Named physical outputs of the first-order model: y = C δx.
+"""The one registry of named outputs: y = C δx + D δu + F w about the trim.
 
-The states [R_f, θ_f, q, p] are not what a loads engineer reads; this module maps them,
-linearized about the trim, to the attitude angles, body rates, the LQR's control
-deflections and the deflection and twist at every component's tip, each with its unit.
-The frequency-domain analyses (`flexloads.spectral`) need exactly such a C.
+The states [R_f, θ_f, q, p] are not what a loads engineer reads. Every output a response
+reports — attitude angles, body rates, the control deflections, the deflection and twist
+at every component's tip — is defined here once, as an `Output`: a name, a unit string a
+units library parses (``deg``, ``deg/s``, ``m``, ``m/s``, ``1``: pint's and UDUNITS'
+spelling), a description, and a row builder giving its linear map about the trim,
+
+    y = c·δx + d·δu + f·w + f_lat·w_lat
+
+(δu the controls: elevator, aileron, rudder in rad, throttle; w, w_lat the per-strip gust
+velocities of `flexloads.dynamics.gust_inputs`, m/s). The same rows feed every consumer:
+
+- `output_matrix`: C, D, F, F_lat of a linear model (python-control, `flexloads.export`);
+- `response_outputs`: C of the open or closed loop (δu = −G δx), for the spectra;
+- `output_histories`: the values of every output along a time-domain solution, for the
+  gust Dataset (`flexloads.results.gust_response_dataset`), JSON and netCDF.
+
+Rows with D and F parts (station loads: aerodynamic forces act on the gust and the
+controls directly) are added by appending `Output` records; nothing else changes.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import re
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
 
-from flexloads.dynamics.eom import FlightModel, velocity_jacobian
-from flexloads.dynamics.linearize import LinearModel
+from flexloads.dynamics.eom import FlightModel, velocities, velocity_jacobian
+from flexloads.model.schema import CONTROL_NAMES  # the inputs δu: the columns of B and D
 
-CONTROL_NAMES = ("elevator", "aileron", "rudder", "throttle")
+_DEG = float(np.degrees(1.0))
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """What a row builder may use: the model and the trimmed state it is linear about.
+
+    Attributes
+    ----------
+    model : FlightModel
+        The flight model.
+    x0 : ndarray, shape (12 + 2n,)
+        The trimmed state.
+    """
+
+    model: FlightModel
+    x0: NDArray[np.float64]
+
+    @property
+    def state_size(self) -> int:
+        """Size 12 + 2n of the state."""
+        return 12 + 2 * self.model.n_elastic
+
+    @property
+    def strip_count(self) -> int:
+        """Number k of aerodynamic strips (columns of the gust inputs w)."""
+        return len(self.model.strips.position)
+
+    @cached_property
+    def velocity_jacobian(self) -> NDArray[np.float64]:
+        """∂V/∂x of V = M(q)⁻¹ p at x0, shape (6 + n, 12 + 2n); computed once per point."""
+        return velocity_jacobian(self.model, self.x0)
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """What an exact (not linearized) output may use: a solution about an operating point.
+
+    Attributes
+    ----------
+    point : OperatingPoint
+        The trim the perturbation is about.
+    perturbation : ndarray, shape (k, 12 + 2n)
+        δx at each sample.
+    """
+
+    point: OperatingPoint
+    perturbation: NDArray[np.float64]
+
+    @cached_property
+    def velocities(self) -> NDArray[np.float64]:
+        """V(x0 + δx) − V(x0) of V = M(q)⁻¹ p at every sample, shape (k, 6 + n)."""
+        model = self.point.model
+        n = model.n_elastic
+        _, _, q0, p0 = model.unpack(self.point.x0)
+        V0 = velocities(model, q0, p0)
+        return np.array([velocities(model, q0 + dx[6 : 6 + n], p0 + dx[6 + n :]) - V0
+                         for dx in self.perturbation]).reshape(-1, 6 + n)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class OutputRow:
+    """The linear map of one output: y = c·δx + d·δu + f·w + f_lateral·w_lateral.
+
+    Attributes
+    ----------
+    c : ndarray, shape (12 + 2n,)
+        Per unit state perturbation.
+    d : ndarray, shape (4,), optional
+        Per unit control (rad; throttle 1); None: zero.
+    f, f_lateral : ndarray, shape (k,), optional
+        Per m/s of upward (lateral, to starboard) gust at each strip; None: zero.
+    """
+
+    c: NDArray[np.float64]
+    d: NDArray[np.float64] | None = None
+    f: NDArray[np.float64] | None = None
+    f_lateral: NDArray[np.float64] | None = None
+
+
+@dataclass(frozen=True)
+class Output:
+    """One named output, defined once.
+
+    Attributes
+    ----------
+    name : str
+        ``pitch``, ``roll_rate``, ``elevator``, ``tip_deflection/right_wing``, ...: a name
+        ``quantity/component`` is one member of a per-component quantity (the Dataset
+        stores it as ``quantity`` over the ``component`` dimension).
+    unit : str
+        Unit, as pint or UDUNITS parse it (``deg``, ``deg/s``, ``m``, ``m/s``, ``1``).
+    description : str
+        What it is and its sign convention.
+    row : callable
+        ``row(point: OperatingPoint) -> OutputRow``: the linear map about the trim.
+    exact : callable, optional
+        ``exact(trajectory: Trajectory) -> ndarray (k,)``: the output evaluated without
+        linearization at every sample (a nonlinear solution's own value); None where the
+        output is linear in the state (angles, tip motions, controls).
+    control : bool
+        True for the controls: outputs equal to an input, zero in an open-loop response.
+    """
+
+    name: str
+    unit: str
+    description: str
+    row: Callable[[OperatingPoint], OutputRow] = field(repr=False)
+    exact: Callable[[Trajectory], NDArray[np.float64]] | None = field(default=None, repr=False)
+    control: bool = False
+
+
+def _unit_vector(size: int, index: int, scale: float = 1.0) -> NDArray[np.float64]:
+    row = np.zeros(size)
+    row[index] = scale
+    return row
+
+
+def _attitude(index: int) -> Callable[[OperatingPoint], OutputRow]:
+    return lambda point: OutputRow(c=_unit_vector(point.state_size, 3 + index, _DEG))
+
+
+def _velocity(index: int, scale: float) -> Callable[[OperatingPoint], OutputRow]:
+    return lambda point: OutputRow(c=scale * point.velocity_jacobian[index])
+
+
+def _exact_velocity(index: int, scale: float) -> Callable[[Trajectory], NDArray[np.float64]]:
+    return lambda trajectory: scale * trajectory.velocities[:, index]
+
+
+def _control(index: int, scale: float) -> Callable[[OperatingPoint], OutputRow]:
+    return lambda point: OutputRow(
+        c=np.zeros(point.state_size), d=_unit_vector(len(CONTROL_NAMES), index, scale)
+    )
+
+
+def _tip(beam_index: int, twist: bool) -> Callable[[OperatingPoint], OutputRow]:
+    def row(point: OperatingPoint) -> OutputRow:
+        beam = point.model.structure.beams[beam_index]
+        n = point.model.n_elastic
+        maps = beam.deflection_and_twist_maps(np.array([beam.component.length]))
+        c = np.zeros(point.state_size)
+        c[6 : 6 + n] = _DEG * maps[1][0] if twist else maps[0][0]
+        return OutputRow(c=c)
+
+    return row
+
+
+def output_registry(model: FlightModel) -> tuple[Output, ...]:
+    """Every named output of a model, in the order the results list them.
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model (its beams give the tip outputs).
+
+    Returns
+    -------
+    tuple of Output
+        roll, pitch, yaw (deg); plunge_velocity (m/s); roll_rate, pitch_rate, yaw_rate
+        (deg/s); elevator, aileron, rudder (deg), throttle (1); then per beam
+        ``tip_deflection/<beam>`` (m) and ``tip_twist/<beam>`` (deg).
+    """
+    outputs = [Output(name, "deg", f"{name} angle (Euler, body to inertial), about the trim",
+                      _attitude(i)) for i, name in enumerate(("roll", "pitch", "yaw"))]  # fmt: skip
+    outputs.append(Output("plunge_velocity", "m/s", "velocity along body z, positive down",
+                          _velocity(2, 1.0), exact=_exact_velocity(2, 1.0)))  # fmt: skip
+    for i, name in enumerate(("roll_rate", "pitch_rate", "yaw_rate")):
+        axis = "xyz"[i]
+        rate = Output(name, "deg/s", f"body angular velocity about {axis}",
+                      _velocity(3 + i, _DEG), exact=_exact_velocity(3 + i, _DEG))  # fmt: skip
+        outputs.append(rate)
+    for j, name in enumerate(CONTROL_NAMES):
+        throttle = name == "throttle"
+        unit, what = ("1", "throttle setting") if throttle else ("deg", f"{name} deflection")
+        outputs.append(Output(name, unit, f"{what}, about the trim",
+                              _control(j, 1.0 if throttle else _DEG), control=True))  # fmt: skip
+    for b, beam in enumerate(model.structure.beams):
+        outputs.append(Output(f"tip_deflection/{beam.name}", "m",
+                              "r.a tip displacement along the undeformed normal, positive up",
+                              _tip(b, twist=False)))  # fmt: skip
+        outputs.append(Output(f"tip_twist/{beam.name}", "deg",
+                              "tip section rotation about the twist axis, positive nose up",
+                              _tip(b, twist=True)))  # fmt: skip
+    return tuple(outputs)
 
 
 @dataclass(frozen=True)
 class OutputMatrix:
-    """Linear outputs y = C δx with names and units.
+    """Linear outputs y = C δx + D δu + F w + F_lateral w_lateral with names and units.
 
     Attributes
     ----------
     names : tuple of str
-        Output names: ``pitch``, ``roll_rate``, ``elevator``,
-        ``tip_deflection/right_wing``, ``tip_twist/right_wing``, ...
+        Output names (`output_registry`).
     units : tuple of str
-        Unit of each output (deg, deg/s, m/s, m, 1).
+        Unit of each output.
+    descriptions : tuple of str
+        What each output is.
     C : ndarray, shape (m, 12 + 2n)
-        Output matrix.
+        State part.
+    D : ndarray, shape (m, 4)
+        Control part (per rad; throttle per unit).
+    F, F_lateral : ndarray, shape (m, k)
+        Gust parts, per m/s at each strip.
     """
 
     names: tuple[str, ...]
     units: tuple[str, ...]
+    descriptions: tuple[str, ...]
     C: NDArray[np.float64]
+    D: NDArray[np.float64]
+    F: NDArray[np.float64]
+    F_lateral: NDArray[np.float64]
 
     def row(self, name: str) -> NDArray[np.float64]:
         """The row of C of one output.
@@ -54,10 +264,46 @@ class OutputMatrix:
         return self.C[self.names.index(name)]
 
 
-def response_outputs(
-    model: FlightModel, linear: LinearModel, gain: NDArray[np.float64] | None = None
+def output_matrix(
+    model: FlightModel, x0: NDArray[np.float64], outputs: tuple[Output, ...] | None = None
 ) -> OutputMatrix:
-    """Output matrix of attitude, rates, controls and tip motions about the trim.
+    """C, D, F and F_lateral of the registry's outputs about a trimmed state.
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model.
+    x0 : ndarray, shape (12 + 2n,)
+        The trimmed state (`LinearModel.x0`).
+    outputs : tuple of Output, optional
+        Which outputs; default all of `output_registry(model)`.
+
+    Returns
+    -------
+    OutputMatrix
+        One row per output.
+    """
+    outputs = output_registry(model) if outputs is None else outputs
+    point = OperatingPoint(model, np.asarray(x0, dtype=float))
+    m, k = len(outputs), point.strip_count
+    C = np.zeros((m, point.state_size))
+    D = np.zeros((m, len(CONTROL_NAMES)))
+    F, F_lateral = np.zeros((m, k)), np.zeros((m, k))
+    for i, output in enumerate(outputs):
+        row = output.row(point)
+        C[i] = row.c
+        for matrix, part in ((D, row.d), (F, row.f), (F_lateral, row.f_lateral)):
+            if part is not None:
+                matrix[i] = part
+    return OutputMatrix(names=tuple(o.name for o in outputs), units=tuple(o.unit for o in outputs),
+                        descriptions=tuple(o.description for o in outputs), C=C, D=D, F=F,
+                        F_lateral=F_lateral)  # fmt: skip
+
+
+def response_outputs(
+    model: FlightModel, linear, gain: NDArray[np.float64] | None = None
+) -> OutputMatrix:
+    """The outputs of a response with δu = −G δx: C of the loop, the control part closed.
 
     Parameters
     ----------
@@ -66,41 +312,166 @@ def response_outputs(
     linear : LinearModel
         Its linearization (the trimmed state x0).
     gain : ndarray, shape (4, 12 + 2n), optional
-        Feedback gain G; with it the control outputs δu = −G δx are included.
+        Feedback gain G; with it C ← C − D G and the controls are outputs; without, the
+        controls (zero in open loop) are left out.
 
     Returns
     -------
     OutputMatrix
-        Names, units and C.
+        Names, units and C; D is zero (closed into C), F and F_lateral as registered.
     """
-    n = model.n_elastic
-    size = 12 + 2 * n
-    names: list[str] = []
-    units: list[str] = []
-    rows: list[NDArray[np.float64]] = []
-    deg = np.degrees(1.0)
+    registry = output_registry(model)
+    if gain is None:
+        registry = tuple(o for o in registry if not o.control)
+    full = output_matrix(model, linear.x0, registry)
+    if gain is None:
+        return full
+    C = full.C - full.D @ np.asarray(gain, dtype=float)
+    return OutputMatrix(names=full.names, units=full.units, descriptions=full.descriptions, C=C,
+                        D=np.zeros_like(full.D), F=full.F, F_lateral=full.F_lateral)  # fmt: skip
 
-    def add(name: str, unit: str, row: NDArray[np.float64]) -> None:
-        names.append(name)
-        units.append(unit)
-        rows.append(np.asarray(row, dtype=float))
 
-    for i, name in enumerate(("roll", "pitch", "yaw")):
-        add(name, "deg", deg * np.eye(size)[3 + i])
-    dV = velocity_jacobian(model, linear.x0)
-    add("plunge_velocity", "m/s", dV[2])
-    for i, name in enumerate(("roll_rate", "pitch_rate", "yaw_rate")):
-        add(name, "deg/s", deg * dV[3 + i])
-    if gain is not None:
-        for j, name in enumerate(CONTROL_NAMES):
-            add(name, "1" if name == "throttle" else "deg", -gain[j] * (1.0 if j == 3 else deg))
-    for beam in model.structure.beams:
-        tip = np.array([beam.component.length])
-        translation, rotation = beam.point_motion(tip, beam.origin + tip[:, None] * beam.axes.span)
-        deflection = np.zeros(size)
-        twist = np.zeros(size)
-        deflection[6 : 6 + n] = translation[0].T @ beam.axes.normal
-        twist[6 : 6 + n] = deg * (rotation[0].T @ beam.axes.twist)
-        add(f"tip_deflection/{beam.name}", "m", deflection)
-        add(f"tip_twist/{beam.name}", "deg", twist)
-    return OutputMatrix(names=tuple(names), units=tuple(units), C=np.array(rows))
+@dataclass(frozen=True)
+class OutputHistories:
+    """Every output's values along a time-domain solution.
+
+    Attributes
+    ----------
+    names, units, descriptions : tuple of str
+        As `OutputMatrix`.
+    values : ndarray, shape (k, m)
+        Output values at each sample, in their units.
+    """
+
+    names: tuple[str, ...]
+    units: tuple[str, ...]
+    descriptions: tuple[str, ...]
+    values: NDArray[np.float64]
+
+    def __getitem__(self, name: str) -> NDArray[np.float64]:
+        """History of one output, shape (k,)."""
+        return self.values[:, self.names.index(name)]
+
+
+def output_histories(
+    model: FlightModel,
+    x0: NDArray[np.float64],
+    perturbation: NDArray[np.float64],
+    controls: NDArray[np.float64],
+    gust: NDArray[np.float64] | None = None,
+    gust_lateral: NDArray[np.float64] | None = None,
+    exact: bool = False,
+) -> OutputHistories:
+    """The registry's outputs along a solution: y = C δx + D δu + F w at every sample.
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model.
+    x0 : ndarray, shape (12 + 2n,)
+        The trimmed state the perturbation is about.
+    perturbation : ndarray, shape (k, 12 + 2n)
+        δx at each sample.
+    controls : ndarray, shape (k, 4)
+        δu at each sample (rad; throttle 1).
+    gust, gust_lateral : ndarray, shape (k, s), optional
+        Per-strip gust velocities at the samples (m/s); default zero.
+    exact : bool, optional
+        Evaluate outputs that have an `Output.exact` (the velocities V = M(q)⁻¹p − V₀)
+        without linearization at every sample, as a nonlinear solution needs; default
+        the first-order part, consistent with a linear solution.
+
+    Returns
+    -------
+    OutputHistories
+        Values (k, m) of every output of `output_registry(model)`.
+    """
+    registry = output_registry(model)
+    matrix = output_matrix(model, x0, registry)
+    values = perturbation @ matrix.C.T + controls @ matrix.D.T
+    for inputs, F in ((gust, matrix.F), (gust_lateral, matrix.F_lateral)):
+        if inputs is not None:
+            values = values + inputs @ F.T
+    if exact:
+        trajectory = Trajectory(OperatingPoint(model, np.asarray(x0, dtype=float)), perturbation)
+        for i, output in enumerate(registry):
+            if output.exact is not None:
+                values[:, i] = output.exact(trajectory)
+    return OutputHistories(names=matrix.names, units=matrix.units,
+                           descriptions=matrix.descriptions, values=values)  # fmt: skip
+
+
+def state_names(coordinate_names: tuple[str, ...] | list[str]) -> list[str]:
+    """Names of the state [R_f, θ_f, q, p] for generalized coordinates with these names.
+
+    Parameters
+    ----------
+    coordinate_names : sequence of str
+        The 6 + n generalized velocities' names (``V_x``, ..., then the elastic ones).
+
+    Returns
+    -------
+    list of str
+        ``R_x, R_y, R_z, roll, pitch, yaw``, then ``q:<elastic>``, then ``p:<coordinate>``.
+    """
+    names = list(coordinate_names)
+    return (["R_x", "R_y", "R_z", "roll", "pitch", "yaw"]
+            + [f"q:{c}" for c in names[6:]] + [f"p:{c}" for c in names])  # fmt: skip
+
+
+def signal_name(name: str) -> str:
+    """A state, input or output name as python-control (0.10) accepts and indexes it.
+
+    python-control (0.10) refuses a ``.`` in an input or output name (``sys.signal`` is its
+    interconnection syntax, where a leading ``-`` is a sign), and its lookups by base name
+    and slice (``sys["w[0:3]"]``) match ``[A-Za-z0-9_$]`` only. So every other character —
+    ``:``, ``.``, ``/``, spaces — becomes ``_``, runs of ``_`` merge and ends are stripped:
+    ``q:right_wing.torsion.2`` → ``q_right_wing_torsion_2``, ``tip_deflection/right_wing`` →
+    ``tip_deflection_right_wing``, ``q:ASF 7`` → ``q_ASF_7``.
+
+    Parameters
+    ----------
+    name : str
+        A flexloads name (`state_names`, `output_registry`).
+
+    Returns
+    -------
+    str
+        The name in ``[A-Za-z0-9_]``, not empty.
+
+    Raises
+    ------
+    ValueError
+        If nothing of the name is left.
+    """
+    cleaned = re.sub(r"_+", "_", re.sub(r"[^A-Za-z0-9_]", "_", name)).strip("_")
+    if not cleaned:
+        raise ValueError(f"no signal name can be made of {name!r}")
+    return cleaned
+
+
+def signal_names(names: list[str] | tuple[str, ...]) -> list[str]:
+    """`signal_name` of each name, checked to stay distinct.
+
+    Parameters
+    ----------
+    names : sequence of str
+        Names of one kind (states, inputs or outputs).
+
+    Returns
+    -------
+    list of str
+        The python-control names, in order.
+
+    Raises
+    ------
+    ValueError
+        If two names become the same.
+    """
+    cleaned = [signal_name(name) for name in names]
+    seen: dict[str, str] = {}
+    for original, new in zip(names, cleaned, strict=True):
+        if new in seen:
+            raise ValueError(f"{seen[new]!r} and {original!r} both become signal {new!r}")
+        seen[new] = original
+    return cleaned

@@ -25,8 +25,8 @@ from flexloads.dynamics.linearize import LinearModel
 from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import VON_KARMAN_SCALE, OneMinusCosineGust
 from flexloads.model.schema import Aircraft
-from flexloads.outputs import response_outputs
-from flexloads.results import gust_response_dataset
+from flexloads.outputs import output_histories, response_outputs
+from flexloads.results import gust_response_dataset, output_variables
 from flexloads.simulate import simulate_linear, simulate_nonlinear, simulate_two_step
 from flexloads.spectral import turbulence_response
 from flexloads.stability.roots import root_scale, undamped_roots, unstable_roots
@@ -112,23 +112,31 @@ def fly_gust(
         perturbation = solution.states - linear.x0 - np.outer(times, linear.drift)
         seen = perturbation
     controls = -seen @ G.T
-    at_origin = strip_gust_inputs(model, trim, gust, times)[:, 0]
+    w = strip_gust_inputs(model, trim, gust, times)
+    vertical, sideways = (None, w) if lateral else (w, None)
     case = {"method": method, "control": "open loop" if gain is None else "LQR"}
     case.update(attrs or {})
-    dataset = gust_response_dataset(model, times, linear.x0, perturbation, controls, at_origin,
-                                    case, exact_velocities=method == "nonlinear")  # fmt: skip
+    n = model.n_elastic
+    names = model.structure.coordinate_names[6:]
+    outputs = output_histories(model, linear.x0, perturbation, controls, vertical, sideways,
+                               exact=method == "nonlinear")  # fmt: skip
+    dataset = gust_response_dataset(times, outputs, perturbation[:, 6 : 6 + n], names, w[:, 0],
+                                    case)  # fmt: skip
     if method == "paper":
         # The two orders apart, as the paper plots them: the zero-order rigid plunge and pitch
         # rates (Figs. 8-9), the first-order angles (Fig. 10) and tip motions (Figs. 12-14).
-        parts = {"zero_order": two.zero_order, "first_order": two.first_order}
-        names = ("pitch", "roll", "pitch_rate", "roll_rate", "plunge_velocity", "tip_deflection",
-                 "tip_twist")  # fmt: skip
-        for order, states in parts.items():
-            part = gust_response_dataset(model, times, linear.x0, states, controls, at_origin, {})
-            for name in names:
-                variable = part[name].copy()
-                variable.attrs["order"] = order.replace("_", " ")
-                dataset[f"{name}_{order}"] = variable
+        # The gust enters the zero order (Eq. (15)); the controls the first (Eq. (16)).
+        parts = {"zero_order": (two.zero_order, np.zeros_like(controls), vertical),
+                 "first_order": (two.first_order, controls, None)}  # fmt: skip
+        kept = ("pitch", "roll", "pitch_rate", "roll_rate", "plunge_velocity", "tip_deflection",
+                "tip_twist")  # fmt: skip
+        for order, (states, inputs, gust_part) in parts.items():
+            values = output_histories(model, linear.x0, states, inputs, gust_part)
+            variables, _ = output_variables(values)
+            for name in kept:
+                dims, data, variable_attrs = variables[name]
+                labelled = variable_attrs | {"order": order.replace("_", " ")}
+                dataset[f"{name}_{order}"] = (dims, data, labelled)
     return dataset
 
 
@@ -278,8 +286,9 @@ def turbulence_dataset(
     airspeed = float(np.linalg.norm(trim.V[:3]))
     delays = strip_delays_along_path(model, trim)
     E = linear.E_lateral if direction == "lateral" else linear.E
+    F = outputs.F_lateral if direction == "lateral" else outputs.F
     result = turbulence_response(closed, E, outputs.C, delays, airspeed, omega=omega,
-                                 scale=scale)  # fmt: skip
+                                 scale=scale, F=F)  # fmt: skip
     case = {"direction": direction, "control": "open loop" if gain is None else "LQR",
             "intensity_m_s": float(intensity), "scale_m": float(scale),
             "airspeed_m_s": airspeed}  # fmt: skip

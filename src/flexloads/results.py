@@ -8,92 +8,97 @@ import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
 
-from flexloads.dynamics.eom import FlightModel, velocities, velocity_jacobian
 from flexloads.dynamics.linearize import LinearModel
+from flexloads.dynamics.reduction import ReducedLinearModel
 from flexloads.files import atomic_destination, write_npz
+from flexloads.outputs import CONTROL_NAMES, OutputHistories, state_names
+
+__all__ = ["gust_response_dataset", "linear_model_dataset", "output_variables",
+           "save_linear_model", "stability_dataset", "state_names", "write_netcdf"]  # fmt: skip
 
 
-def gust_response_dataset(
-    model: FlightModel,
-    times: NDArray[np.float64],
-    reference: NDArray[np.float64],
-    perturbation: NDArray[np.float64],
-    controls: NDArray[np.float64],
-    gust_velocity: NDArray[np.float64],
-    attrs: dict,
-    exact_velocities: bool = False,
-) -> xr.Dataset:
-    """The first-order gust response as a Dataset.
+def output_variables(
+    outputs: OutputHistories,
+) -> tuple[dict[str, tuple[tuple[str, ...], NDArray[np.float64], dict[str, str]]], list[str]]:
+    """Dataset variables of output histories: ``quantity/component`` outputs grouped.
+
+    An output named ``quantity/component`` (`flexloads.outputs.Output`) becomes one member
+    of the variable ``quantity`` over (component, time); any other output is a variable
+    over (time,). Each carries its ``units`` and ``description``.
 
     Parameters
     ----------
-    model : FlightModel
-        The flight model.
+    outputs : OutputHistories
+        Names, units, descriptions and values (k, m) of the outputs.
+
+    Returns
+    -------
+    variables : dict
+        ``name: (dims, values, attrs)``, as `xarray.Dataset` takes them.
+    components : list of str
+        The component coordinate, in the outputs' order.
+    """
+    variables: dict[str, tuple[tuple[str, ...], NDArray[np.float64], dict[str, str]]] = {}
+    grouped: dict[str, list[int]] = {}
+    components: list[str] = []
+    for i, name in enumerate(outputs.names):
+        attrs = {"units": outputs.units[i], "description": outputs.descriptions[i]}
+        if "/" in name:
+            quantity, component = name.split("/", 1)
+            grouped.setdefault(quantity, []).append(i)
+            if component not in components:
+                components.append(component)
+            variables.setdefault(quantity, (("component", "time"), np.empty(0), attrs))
+        else:
+            variables[name] = (("time",), outputs.values[:, i], attrs)
+    for quantity, columns in grouped.items():
+        members = [outputs.names[i].split("/", 1)[1] for i in columns]
+        if members != components:
+            raise ValueError(f"output {quantity!r} is not defined for every component")
+        dims, _, attrs = variables[quantity]
+        variables[quantity] = (dims, outputs.values[:, columns].T, attrs)
+    return variables, components
+
+
+def gust_response_dataset(
+    times: NDArray[np.float64],
+    outputs: OutputHistories,
+    elastic: NDArray[np.float64],
+    coordinate_names: list[str] | tuple[str, ...],
+    gust_velocity: NDArray[np.float64],
+    attrs: dict,
+) -> xr.Dataset:
+    """The gust response as a Dataset: the values it is given, labelled.
+
+    Parameters
+    ----------
     times : ndarray, shape (k,)
         Times (s).
-    reference : ndarray, shape (12 + 2n,)
-        The trimmed state the perturbation is about.
-    perturbation : ndarray, shape (k, 12 + 2n)
-        δx about the reference trajectory.
-    controls : ndarray, shape (k, 4)
-        Control perturbations δu: elevator, aileron, rudder (rad), throttle (-).
+    outputs : OutputHistories
+        Every named output at every sample (`flexloads.outputs.output_histories`).
+    elastic : ndarray, shape (k, n)
+        Elastic coordinates δq at every sample.
+    coordinate_names : sequence of str
+        Names of the n elastic coordinates.
     gust_velocity : ndarray, shape (k,)
-        Upward gust velocity at O_f's strip-free reference point (m/s), for plotting.
+        Upward gust velocity at the foremost strip (m/s), for plotting.
     attrs : dict
         Description of the case (stored as attributes).
-    exact_velocities : bool, optional
-        Velocities V = M(q)⁻¹ p − V₀ evaluated at every sample (for a nonlinear solution);
-        default their first-order part, δV = (∂V/∂x) δx, consistent with a linear solution.
 
     Returns
     -------
     xarray.Dataset
-        Variables roll/pitch/yaw, their rates, controls, elastic coordinates, and the
-        deflection and twist at the tip of every component, with units.
+        One variable per output (`output_variables`: per-component outputs such as
+        ``tip_deflection`` over (component, time)), ``elastic`` (time, coordinate) and
+        ``gust_velocity``, with units.
     """
-    n = model.n_elastic
-    q = perturbation[:, 6 : 6 + n]
-    if exact_velocities:
-        # V = M(q)⁻¹ p at every sample: the nonlinear method's own velocities.
-        _, _, q0, p0 = model.unpack(reference)
-        V0 = velocities(model, q0, p0)
-        V = np.array([velocities(model, q0 + dq, p0 + dp) - V0
-                      for dq, dp in zip(q, perturbation[:, 6 + n :], strict=True)])  # fmt: skip
-    else:
-        # First order: one Jacobian for every sample.
-        V = perturbation @ velocity_jacobian(model, reference).T
-    names = [b.name for b in model.structure.beams]
-    tip_deflection, tip_twist = [], []
-    for beam in model.structure.beams:
-        # Linear in q: one map per beam (Beam.deflection_and_twist's), applied to every sample.
-        tip = np.array([beam.component.length])
-        translation, rotation = beam.point_motion(tip, beam.origin + tip[:, None] * beam.axes.span)
-        tip_deflection.append(q @ (translation[0].T @ beam.axes.normal))
-        tip_twist.append(np.degrees(q @ (rotation[0].T @ beam.axes.twist)))
-    deg = np.degrees
-    data = {
-        "roll": (("time",), deg(perturbation[:, 3]), {"units": "deg"}),
-        "pitch": (("time",), deg(perturbation[:, 4]), {"units": "deg"}),
-        "yaw": (("time",), deg(perturbation[:, 5]), {"units": "deg"}),
-        "roll_rate": (("time",), deg(V[:, 3]), {"units": "deg/s"}),
-        "pitch_rate": (("time",), deg(V[:, 4]), {"units": "deg/s"}),
-        "yaw_rate": (("time",), deg(V[:, 5]), {"units": "deg/s"}),
-        "plunge_velocity": (("time",), V[:, 2], {"units": "m/s", "axis": "body z, down"}),
-        "elevator": (("time",), deg(controls[:, 0]), {"units": "deg"}),
-        "aileron": (("time",), deg(controls[:, 1]), {"units": "deg"}),
-        "rudder": (("time",), deg(controls[:, 2]), {"units": "deg"}),
-        "throttle": (("time",), controls[:, 3], {"units": "1"}),
-        "elastic": (("time", "coordinate"), q, {"units": "1"}),
-        "tip_deflection": (("component", "time"), np.array(tip_deflection),
-                           {"units": "m", "positive": "up, along the normal"}),
-        "tip_twist": (("component", "time"), np.array(tip_twist),
-                      {"units": "deg", "positive": "nose up"}),
-        "gust_velocity": (("time",), gust_velocity, {"units": "m/s", "positive": "up"}),
-    }  # fmt: skip
+    data, components = output_variables(outputs)
+    data["elastic"] = (("time", "coordinate"), elastic, {"units": "1"})
+    data["gust_velocity"] = (("time",), gust_velocity, {"units": "m/s", "positive": "up"})
     coords = {
         "time": ("time", times, {"units": "s"}),
-        "component": ("component", names),
-        "coordinate": ("coordinate", list(model.structure.coordinate_names[6:])),
+        "component": ("component", components),
+        "coordinate": ("coordinate", list(coordinate_names)),
     }
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
@@ -122,67 +127,74 @@ def write_netcdf(dataset: xr.Dataset, path: str | Path) -> Path:
     return path
 
 
-def state_names(coordinate_names: tuple[str, ...] | list[str]) -> list[str]:
-    """Names of the state [R_f, θ_f, q, p] for generalized coordinates with these names.
-
-    Parameters
-    ----------
-    coordinate_names : sequence of str
-        The 6 + n generalized velocities' names (``V_x``, ..., then the elastic ones).
-
-    Returns
-    -------
-    list of str
-        ``R_x, R_y, R_z, roll, pitch, yaw``, then ``q:<elastic>``, then ``p:<coordinate>``.
-    """
-    names = list(coordinate_names)
-    return (["R_x", "R_y", "R_z", "roll", "pitch", "yaw"]
-            + [f"q:{c}" for c in names[6:]] + [f"p:{c}" for c in names])  # fmt: skip
-
-
 def linear_model_dataset(
-    A: NDArray[np.float64],
-    B: NDArray[np.float64],
-    E: NDArray[np.float64],
-    E_lateral: NDArray[np.float64],
-    states: list[str],
+    linear: LinearModel,
+    coordinate_names: list[str] | tuple[str, ...],
+    reduced: ReducedLinearModel | None = None,
     gain: NDArray[np.float64] | None = None,
+    strip_delay: NDArray[np.float64] | None = None,
     attrs: dict | None = None,
 ) -> xr.Dataset:
     """A first-order model δẋ = A δx + B δu + E w + E_lat w_lat as a labelled Dataset.
 
+    The one layout of a linear model on disk (`save_linear_model` writes it as netCDF or
+    ``.npz``): variables ``A`` (state, state_in), ``B`` (state, control), ``E`` and
+    ``E_lateral`` (state, strip), ``G`` (control, state_in) if a gain is given, ``x0`` and
+    ``drift`` (full_state), ``u0`` (control), ``strip_delay`` (strip) if given and, for a
+    reduced model, ``expand`` (full_state, state_in); coordinates ``state``/``state_in``
+    (`flexloads.outputs.state_names` of the model written), ``full_state`` (of the full
+    model), ``control`` (`flexloads.outputs.CONTROL_NAMES`) and ``strip``. The perturbation
+    is about the trim and its drift: x = x0 + drift·t + δx; reduced, δx = expand @ x_r.
+
     Parameters
     ----------
-    A : ndarray, shape (s, s)
-        State matrix.
-    B : ndarray, shape (s, 4)
-        Control matrix (elevator, aileron, rudder in rad; throttle).
-    E, E_lateral : ndarray, shape (s, k)
-        Gust matrices per strip (per m/s upward; to starboard).
-    states : list of str
-        State names, `state_names` for the full model.
+    linear : LinearModel
+        The full-order linear model (x0, u0, drift; its matrices unless `reduced`).
+    coordinate_names : sequence of str
+        The 6 + n generalized velocities' names (`Structure.coordinate_names`).
+    reduced : ReducedLinearModel, optional
+        Write this reduction's A, B, E, E_lateral and expansion instead; its elastic
+        coordinates are named ``ASF 7``, ``ASF 8``, ...
     gain : ndarray, shape (4, s), optional
-        Feedback gain G (u = −G δx).
+        Feedback gain G (u = −G δx) of the model written.
+    strip_delay : ndarray, shape (k,), optional
+        Gust penetration delay of each strip from the foremost (s).
     attrs : dict, optional
         Case description.
 
     Returns
     -------
     xarray.Dataset
-        Variables A (state, state_in), B (state, control), E and E_lateral (state, strip),
-        and G (control, state_in) if given.
+        The layout above.
     """
-    controls = ["elevator", "aileron", "rudder", "throttle"]
+    full_names = list(coordinate_names)
+    names = full_names
+    system: LinearModel | ReducedLinearModel = linear
+    if reduced is not None:
+        system = reduced
+        retained = reduced.basis.shape[1] - 6
+        names = full_names[:6] + [f"ASF {6 + k + 1}" for k in range(retained)]
+    states = state_names(names)
     data = {
-        "A": (("state", "state_in"), A, {"units": "SI, per second"}),
-        "B": (("state", "control"), B, {"units": "per rad (surfaces), per unit throttle"}),
-        "E": (("state", "strip"), E, {"units": "per m/s of upward gust"}),
-        "E_lateral": (("state", "strip"), E_lateral, {"units": "per m/s of lateral gust"}),
+        "A": (("state", "state_in"), system.A, {"units": "SI, per second"}),
+        "B": (("state", "control"), system.B, {"units": "per rad (surfaces), per unit throttle"}),
+        "E": (("state", "strip"), system.E, {"units": "per m/s of upward gust"}),
+        "E_lateral": (("state", "strip"), system.E_lateral, {"units": "per m/s of lateral gust"}),
+        "x0": (("full_state",), linear.x0, {"meaning": "trimmed state"}),
+        "drift": (("full_state",), linear.drift, {"meaning": "dx0/dt along the flight path"}),
+        "u0": (("control",), linear.u0, {"meaning": "trimmed controls (rad, throttle 1)"}),
     }
     if gain is not None:
         data["G"] = (("control", "state_in"), gain, {"meaning": "u = -G x"})
-    coords = {"state": states, "state_in": states, "control": controls,
-              "strip": np.arange(E.shape[1])}  # fmt: skip
+    if strip_delay is not None:
+        meaning = "gust penetration delay from the foremost strip"
+        data["strip_delay"] = (("strip",), strip_delay, {"units": "s", "meaning": meaning})
+    if reduced is not None:
+        expand = {"meaning": "dx = expand @ x_r"}
+        data["expand"] = (("full_state", "state_in"), reduced.expand, expand)
+    coords = {"state": states, "state_in": states, "control": list(CONTROL_NAMES),
+              "strip": np.arange(system.E.shape[1]),
+              "full_state": state_names(full_names)}  # fmt: skip
     return xr.Dataset(data, coords=coords, attrs=dict(attrs or {}))
 
 
@@ -225,15 +237,48 @@ def stability_dataset(
     return xr.Dataset(data, coords=coords, attrs=dict(attrs or {}))
 
 
-def save_linear_model(linear: LinearModel, path: str) -> None:
-    """Write A, B, E, x0, u0 and the drift to a NumPy ``.npz`` file, atomically.
+def save_linear_model(
+    linear: LinearModel,
+    path: str | Path,
+    coordinate_names: list[str] | tuple[str, ...],
+    reduced: ReducedLinearModel | None = None,
+    gain: NDArray[np.float64] | None = None,
+    strip_delay: NDArray[np.float64] | None = None,
+    attrs: dict | None = None,
+) -> Path:
+    """Write a linear model, atomically: netCDF (``.nc``) or NumPy (``.npz``).
+
+    Both hold `linear_model_dataset`'s layout. The ``.npz`` has one array per variable
+    (``A``, ``B``, ``E``, ``E_lateral``, ``x0``, ``drift``, ``u0``, and ``G``,
+    ``strip_delay``, ``expand`` where given), the state names ``states`` and
+    ``full_states``, and one array per attribute.
 
     Parameters
     ----------
     linear : LinearModel
-        The linear model.
-    path : str
-        Destination (``.npz``).
+        The full-order linear model.
+    path : str or Path
+        Destination; its suffix, ``.nc`` or ``.npz``, chooses the format.
+    coordinate_names, reduced, gain, strip_delay, attrs
+        As `linear_model_dataset`.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    ValueError
+        If the suffix is neither ``.nc`` nor ``.npz``.
     """
-    write_npz(path, A=linear.A, B=linear.B, E=linear.E, E_lateral=linear.E_lateral,
-              x0=linear.x0, u0=linear.u0, drift=linear.drift)  # fmt: skip
+    path = Path(path)
+    if path.suffix not in (".nc", ".npz"):
+        raise ValueError(f"{path.name}: give a .npz or .nc file")
+    data = linear_model_dataset(linear, coordinate_names, reduced, gain, strip_delay, attrs)
+    if path.suffix == ".nc":
+        return write_netcdf(data, path)
+    arrays = {name: data[name].values for name in data.data_vars}
+    arrays |= {"states": data.state.values, "full_states": data.full_state.values}
+    arrays |= {key: np.array(value) for key, value in data.attrs.items()}
+    return write_npz(path, **arrays)

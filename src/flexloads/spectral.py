@@ -2,9 +2,9 @@
 
 A vertical gust field frozen in space reaches strip k a time τ_k after a reference point,
 so for a gust w(t) at the reference the strip inputs are w(t − τ_k) and the gust input
-column is E(ω) = Σ_k E_k e^(−iωτ_k). With outputs y = C x of ẋ = A x + E w,
+column is E(ω) = Σ_k E_k e^(−iωτ_k). With outputs y = C x + F w of ẋ = A x + E w,
 
-    H(ω) = C (iω I − A)⁻¹ E(ω),   Φ_y(ω) = |H(ω)|² Φ_w(ω),   Φ_w(ω) = Φ(Ω = ω/V) / V
+    H(ω) = C (iω I − A)⁻¹ E(ω) + F(ω),   Φ_y(ω) = |H(ω)|² Φ_w(ω),   Φ_w(ω) = Φ(Ω = ω/V) / V
 
 (one-sided PSDs, Φ the von Kármán spectrum in spatial frequency), σ_y² = ∫₀^∞ Φ_y dω,
 Ā = σ_y / σ_w and N₀ = (1/2π) √(∫ ω² Φ_y dω / ∫ Φ_y dω). CS-25: the design load is
@@ -58,8 +58,9 @@ def turbulence_response(
     airspeed: float,
     omega: NDArray[np.float64] | None = None,
     scale: float = VON_KARMAN_SCALE,
+    F: NDArray[np.float64] | None = None,
 ) -> TurbulenceResponse:
-    """PSD, Ā and N₀ of outputs y = C x under von Kármán turbulence of unit intensity.
+    """PSD, Ā and N₀ of outputs y = C x + F w under von Kármán turbulence of unit intensity.
 
     Parameters
     ----------
@@ -78,6 +79,9 @@ def turbulence_response(
         log-spaced from 1e-3 to 2000 rad/s and 161 across every resonance.
     scale : float, optional
         Scale of turbulence L (m).
+    F : ndarray, shape (m, s), optional
+        Direct gust part of the outputs, per m/s at each strip (`flexloads.outputs`);
+        default zero.
 
     Returns
     -------
@@ -85,7 +89,7 @@ def turbulence_response(
         PSDs, Ā and N₀ of every output.
     """
     w = frequency_grid(A) if omega is None else np.asarray(omega, dtype=float)
-    H = frequency_response(A, E, C, delays, w)
+    H = frequency_response(A, E, C, delays, w, F=F)
     gust_psd = von_karman_psd(w / airspeed, sigma=1.0, scale=scale) / airspeed
     psd = np.abs(H) ** 2 * gust_psd[:, None]
     variance = np.trapezoid(psd, w, axis=0)
@@ -106,8 +110,11 @@ def frequency_response(
     delays: NDArray[np.float64],
     omega: NDArray[np.float64],
     method: str = "auto",
+    F: NDArray[np.float64] | None = None,
 ) -> NDArray[np.complex128]:
-    """H(ω) = C (iωI − A)⁻¹ Σ_k E_k e^(−iωτ_k): outputs per unit gust at the foremost strip.
+    """H(ω) = C (iωI − A)⁻¹ E(ω) + F(ω): outputs per unit gust at the foremost strip.
+
+    E(ω) = Σ_k E_k e^(−iωτ_k) and F(ω) = Σ_k F_k e^(−iωτ_k), the strips' delayed inputs.
 
     ``"modal"`` diagonalizes A once, A = V Λ V⁻¹, so each frequency costs a division and two
     products instead of a factorization: O(n(m + s)) per frequency against O(n³); its error
@@ -131,6 +138,8 @@ def frequency_response(
     method : {"auto", "modal", "solve"}, optional
         ``"auto"`` (default): modal, checked against ``"solve"`` at a few frequencies and
         replaced by it where they differ by more than 1e-7 of the response.
+    F : ndarray, shape (m, s), optional
+        Direct gust part of the outputs (y = C x + F w); default zero.
 
     Returns
     -------
@@ -141,6 +150,21 @@ def frequency_response(
         raise ValueError(f"method must be 'auto', 'modal' or 'solve', got {method!r}")
     omega = np.asarray(omega, dtype=float)
     phases = np.exp(-1j * np.outer(omega, delays))  # (k, s)
+    H = _state_response(A, E, C, omega, phases, method)
+    if F is not None:
+        H = H + phases @ np.asarray(F, dtype=float).T
+    return H
+
+
+def _state_response(
+    A: NDArray[np.float64],
+    E: NDArray[np.float64],
+    C: NDArray[np.float64],
+    omega: NDArray[np.float64],
+    phases: NDArray[np.complex128],
+    method: str,
+) -> NDArray[np.complex128]:
+    # C (iωI − A)⁻¹ E(ω), by `frequency_response`'s method.
 
     def solved(indices: NDArray[np.int_]) -> NDArray[np.complex128]:
         identity = np.eye(A.shape[0])

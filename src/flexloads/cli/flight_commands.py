@@ -34,15 +34,9 @@ from flexloads.dynamics.gust_inputs import strip_delays_along_path
 from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.reduction import reduce_linear_model
 from flexloads.dynamics.trim import DEFAULT_FREE, MACH_LIMIT, TrimCondition, TrimError, trim
-from flexloads.files import write_npz
 from flexloads.model import ModelError
 from flexloads.modes import reduce_model, solve_modes
-from flexloads.results import (
-    linear_model_dataset,
-    stability_dataset,
-    state_names,
-    write_netcdf,
-)
+from flexloads.results import save_linear_model, stability_dataset, write_netcdf
 from flexloads.stability.divergence import divergence
 from flexloads.stability.flutter import aeroelastic_matrices, stability_sweep
 from flexloads.stability.free_aircraft import free_aircraft_sweep
@@ -426,24 +420,22 @@ def _run_linearize(args: argparse.Namespace) -> int:
         )
     result = trim_level_flight(args, model)
     linear = linearize(model, result)
-    A, B, E, E_lateral = linear.A, linear.B, linear.E, linear.E_lateral
-    full_names = list(model.structure.coordinate_names)
-    names, expand = full_names, None
+    A, B = linear.A, linear.B
+    coordinates = model.structure.coordinate_names
+    reduced = None
     if args.asf is not None:
         modes = solve_modes(model.structure, count=args.asf)
         basis = reduce_model(model.structure, modes, args.asf).basis
         reduced = reduce_linear_model(model, result, linear, basis)
-        A, B, E, E_lateral = reduced.A, reduced.B, reduced.E, reduced.E_lateral
-        names = full_names[:6] + [f"ASF {6 + k + 1}" for k in range(args.asf)]
-        expand = reduced.expand
-    states = state_names(names)
+        A, B = reduced.A, reduced.B
+    dof = A.shape[0] // 2
     gain = lqr_gain_of(args, A, B)
     document = {
         "model": model.aircraft.name,
         "airspeed_m_s": args.airspeed,
         "altitude_m": args.altitude,
-        "states": len(states),
-        "degrees_of_freedom": len(names),
+        "states": A.shape[0],
+        "degrees_of_freedom": dof,
         "open_loop": _roots_summary(A),
         "closed_loop": _roots_summary(A - B @ gain),
         "out": None,
@@ -456,29 +448,14 @@ def _run_linearize(args: argparse.Namespace) -> int:
                  "perturbation": "x = x0 + drift*t + dx; reduced: dx = expand @ x_r"}  # fmt: skip
         if args.ea_offset is not None:
             attrs["ea_offset_m"] = args.ea_offset
-        data = linear_model_dataset(A, B, E, E_lateral, states, gain, attrs)
-        data = data.assign_coords(full_state=state_names(full_names)).assign(
-            x0=("full_state", linear.x0, {"meaning": "trimmed state"}),
-            drift=("full_state", linear.drift, {"meaning": "dx0/dt along the flight path"}),
-            u0=("control", linear.u0, {"meaning": "trimmed controls (rad, throttle 1)"}),
-            strip_delay=("strip", strip_delays_along_path(model, result),
-                         {"units": "s", "meaning": "gust penetration delay from the foremost"}),
-        )  # fmt: skip
-        if expand is not None:
-            data = data.assign(expand=(("full_state", "state_in"), expand))
-        if out.suffix == ".nc":
-            write_netcdf(data, out)
-        else:
-            arrays = {name: data[name].values for name in data.data_vars}
-            arrays |= {"states": np.array(states), "full_states": data.full_state.values}
-            arrays |= {key: np.array(value) for key, value in attrs.items()}
-            write_npz(out, **arrays)
+        save_linear_model(linear, out, coordinates, reduced, gain,
+                          strip_delays_along_path(model, result), attrs)  # fmt: skip
         document["out"] = str(out)
     if args.json:
         print(json.dumps(document, indent=2))
         return 0
     print(f"First-order model of {model.aircraft.name} at {args.airspeed:g} m/s, "
-          f"{args.altitude:g} m: {len(names)} DOF, {len(states)} states")  # fmt: skip
+          f"{args.altitude:g} m: {dof} DOF, {A.shape[0]} states")  # fmt: skip
     for loop in ("open_loop", "closed_loop"):
         summary = document[loop]
         largest = summary["largest_real_part"]

@@ -1,7 +1,7 @@
 """Beams discretized for assembly: stations, quadrature weights, shape functions and the
 small elastic motion of any section, attachment motion of the parent included.
 
-Kinematics (DESIGN.md §2, paper Eqs. (3)-(9)): the elastic axis of a beam bends by
+Kinematics (docs/theory.md, paper Eqs. (3)-(9)): the elastic axis of a beam bends by
 u = φ_u q_u along its normal (and, on a fuselage, by u_l = φ_u q_l laterally) and the
 section twists by ψ = φ_ψ q_ψ about the e.a. The section is rigid, so its rotation is
 θ = ψ·e_twist + u'·e_bend (+ u_l'·e_lat), the slope being that of the e.a. Paper
@@ -225,10 +225,31 @@ class Beam:
         twist : ndarray, shape (m,)
             Section rotation about the twist axis, positive nose up (rad).
         """
+        deflection, twist = self.deflection_and_twist_maps(station)
+        return deflection @ q, twist @ q
+
+    def deflection_and_twist_maps(
+        self, station: NDArray[np.float64] | None = None
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The linear maps of `deflection_and_twist`: deflection = U q, twist = T q.
+
+        Parameters
+        ----------
+        station : ndarray, shape (m,), optional
+            Stations (m); default the section stations.
+
+        Returns
+        -------
+        U : ndarray, shape (m, n_elastic)
+            Deflection of the r.a along the undeformed normal per unit q (m).
+        T : ndarray, shape (m, n_elastic)
+            Section twist about the twist axis per unit q (rad).
+        """
         r = self.station if station is None else np.asarray(station, dtype=float)
         ra_point = self.origin + r[:, None] * self.axes.span
         translation, rotation = self.point_motion(r, ra_point)
-        return (translation @ q) @ self.axes.normal, (rotation @ q) @ self.axes.twist
+        normal = np.einsum("mkn,k->mn", translation, self.axes.normal)
+        return normal, np.einsum("mkn,k->mn", rotation, self.axes.twist)
 
     def point_motion(
         self, station: NDArray[np.float64], point: NDArray[np.float64]
