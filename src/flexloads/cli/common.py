@@ -252,7 +252,9 @@ def check_options(args: argparse.Namespace) -> None:
     """Check the options that depend on each other, and that ``--out`` can be written.
 
     Each number was already checked against its own range when parsed (`Bounded`); this
-    is what one option alone cannot say, checked before any model is loaded.
+    is what one option alone cannot say, checked before any model is loaded: here what
+    several sub-commands share, then the sub-command's own ``args.check`` (set by the
+    module that registers it), which also checks its ``--out``.
 
     Parameters
     ----------
@@ -264,40 +266,21 @@ def check_options(args: argparse.Namespace) -> None:
     ModelError
         On the first bad option, naming it.
     """
-    if hasattr(args, "clamped") and args.command in ("flutter", "divergence", "modes"):
-        if args.clamped and not args.component:
-            raise ModelError("command line", "--clamped", "needs --component NAME")
-        if args.component and not args.clamped:
-            raise ModelError("command line", "--component", "is only used with --clamped")
+    if getattr(args, "clamped", False) and not args.component:
+        raise ModelError("command line", "--clamped", "needs --component NAME")
+    if getattr(args, "component", None) and not getattr(args, "clamped", False):
+        raise ModelError("command line", "--component", "is only used with --clamped")
     density = getattr(args, "density", None)
     if density is not None and not density > 0:  # NaN too; its range is its option's own
         raise ModelError("command line", "--density", f"must be positive, got {density:g}")
-    if args.command == "gust" and not args.dt < args.time:
-        raise ModelError("command line", "--dt", f"{args.dt:g} s must be below --time "
-                         f"{args.time:g} s")  # fmt: skip
-    if hasattr(args, "lqr_r"):
-        weighted = (args.lqr_q, args.lqr_r) != (None, None)
-        if weighted and getattr(args, "open_loop", False):
-            raise ModelError("command line", "--lqr-q/--lqr-r", "are not used with --open-loop")
-        if weighted and args.command == "flutter" and not (args.free and args.lqr):
-            raise ModelError("command line", "--lqr-q/--lqr-r", "are used with --free --lqr only")
-    if args.command == "flutter":
-        if args.lqr and not args.free:
-            raise ModelError("command line", "--lqr", "is for the free aircraft: add --free")
-        if args.free and args.density is not None:
-            raise ModelError("command line", "--density", "the free aircraft trims in ISA: "
-                             "give --altitude")  # fmt: skip
-    if args.command == "gust" and args.fg is not None and not args.cs25:
-        raise ModelError("command line", "--fg", "is only used with --cs25")
-    if args.command == "turbulence" and args.intensity is not None and args.fg is not None:
-        raise ModelError("command line", "--fg", "is not used with --intensity")
-    out = getattr(args, "out", None)
-    if out is not None:  # before any computation is spent on a result that cannot be written
-        if args.command in ("gust", "turbulence"):
-            check_output_folder(out)
-        else:
-            suffixes = {"flutter": (".nc",), "linearize": (".npz", ".nc")}.get(args.command)
-            check_output_file(out, suffixes)
+    weighted = (getattr(args, "lqr_q", None), getattr(args, "lqr_r", None)) != (None, None)
+    if weighted and getattr(args, "open_loop", False):
+        raise ModelError("command line", "--lqr-q/--lqr-r", "are not used with --open-loop")
+    own_check = getattr(args, "check", None)
+    if own_check is not None:
+        own_check(args)
+    elif getattr(args, "out", None) is not None:
+        check_output_file(args.out)
 
 
 def check_output_folder(out: str) -> Path:

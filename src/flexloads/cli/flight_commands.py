@@ -21,6 +21,7 @@ from flexloads.cli.common import (
     add_flight_condition,
     add_lqr_arguments,
     add_model_argument,
+    check_output_file,
     finite_or_none,
     held_value,
     load_flight_model,
@@ -128,7 +129,7 @@ def register(sub: Any) -> None:
         help="write the V-g and V-f data to FILE.nc (its folder is made)",
     )
     flutter.add_argument("--json", action="store_true", help="print one JSON document")
-    flutter.set_defaults(run=_run_flutter)
+    flutter.set_defaults(run=_run_flutter, check=_check_flutter)
 
     lin = sub.add_parser(
         "linearize",
@@ -151,7 +152,25 @@ def register(sub: Any) -> None:
         help="write the matrices to FILE.npz or FILE.nc (its folder is made)",
     )
     lin.add_argument("--json", action="store_true", help="print one JSON document")
-    lin.set_defaults(run=_run_linearize)
+    lin.set_defaults(run=_run_linearize, check=_check_linearize)
+
+
+def _check_flutter(args: argparse.Namespace) -> None:
+    # What one option alone cannot say, before any model is loaded (cli.common.check_options).
+    if (args.lqr_q, args.lqr_r) != (None, None) and not (args.free and args.lqr):
+        raise ModelError("command line", "--lqr-q/--lqr-r", "are used with --free --lqr only")
+    if args.lqr and not args.free:
+        raise ModelError("command line", "--lqr", "is for the free aircraft: add --free")
+    if args.free and args.density is not None:
+        raise ModelError("command line", "--density", "the free aircraft trims in ISA: "
+                         "give --altitude")  # fmt: skip
+    if args.out is not None:
+        check_output_file(args.out, (".nc",))
+
+
+def _check_linearize(args: argparse.Namespace) -> None:
+    if args.out is not None:
+        check_output_file(args.out, (".npz", ".nc"))
 
 
 def _add_aeroelastic_arguments(parser: argparse.ArgumentParser) -> None:

@@ -22,6 +22,7 @@ from flexloads.cli.common import (
     add_lqr_arguments,
     add_model_argument,
     check_memory,
+    check_output_folder,
     finite_or_none,
     load_flight_model,
     lqr_gain_of,
@@ -107,7 +108,7 @@ def register(sub: Any) -> None:
         metavar="FOLDER",
         help="write FOLDER/gust_response.nc (the folder is made if missing)",
     )
-    gust.set_defaults(run=_run_gust)
+    gust.set_defaults(run=_run_gust, check=_check_gust)
 
     turbulence = sub.add_parser(
         "turbulence",
@@ -130,7 +131,25 @@ def register(sub: Any) -> None:
     turbulence.add_argument("--out", metavar="FOLDER",
                             help="write FOLDER/turbulence_response.nc (the folder is made if "
                             "missing)")  # fmt: skip
-    turbulence.set_defaults(run=_run_turbulence)
+    turbulence.set_defaults(run=_run_turbulence, check=_check_turbulence)
+
+
+def _check_gust(args: argparse.Namespace) -> None:
+    # What one option alone cannot say, before any model is loaded (cli.common.check_options).
+    if not args.dt < args.time:
+        raise ModelError("command line", "--dt", f"{args.dt:g} s must be below --time "
+                         f"{args.time:g} s")  # fmt: skip
+    if args.fg is not None and not args.cs25:
+        raise ModelError("command line", "--fg", "is only used with --cs25")
+    if args.out is not None:
+        check_output_folder(args.out)
+
+
+def _check_turbulence(args: argparse.Namespace) -> None:
+    if args.intensity is not None and args.fg is not None:
+        raise ModelError("command line", "--fg", "is not used with --intensity")
+    if args.out is not None:
+        check_output_folder(args.out)
 
 
 def _add_case_arguments(parser: argparse.ArgumentParser) -> None:
