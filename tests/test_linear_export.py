@@ -107,14 +107,13 @@ def test_bad_lqr_weights_get_one_line(argv, needle, capsys):
     assert needle in err and len(err.strip().splitlines()) == 1
 
 
-@pytest.fixture(scope="module")
-def twinjet_linear():
-    model = build_flight_model(load_model("twinjet"))
-    result = trim(model, TrimCondition(250.0, 7620.0))
-    return model, result, linearize(model, result)
+@pytest.fixture
+def twinjet_case(twinjet_model, twinjet_trim, twinjet_linear):
+    # The session's trimmed, linearized twin-jet (tests/conftest.py), read only.
+    return twinjet_model, twinjet_trim, twinjet_linear
 
 
-def test_linear_model_exports(tmp_path, twinjet_linear):
+def test_linear_model_exports(tmp_path, twinjet_case):
     import control
 
     from flexloads.dynamics.reduction import reduce_linear_model
@@ -122,7 +121,7 @@ def test_linear_model_exports(tmp_path, twinjet_linear):
     from flexloads.modes import reduce_model, solve_modes
     from flexloads.results import save_linear_model
 
-    model, result, linear = twinjet_linear
+    model, result, linear = twinjet_case
     names = model.structure.coordinate_names
     save_linear_model(linear, tmp_path / "twinjet.npz", names)
     saved = np.load(tmp_path / "twinjet.npz")
@@ -163,14 +162,14 @@ def test_signal_names_are_what_python_control_accepts():
         signal_name("::")
 
 
-def test_statespace_signals_are_named_and_indexable(twinjet_linear):
+def test_statespace_signals_are_named_and_indexable(twinjet_case):
     import control
 
     from flexloads.export import to_statespace
     from flexloads.outputs import output_matrix
     from flexloads.spectral import frequency_response
 
-    model, _, linear = twinjet_linear
+    model, _, linear = twinjet_case
     system = to_statespace(model, linear)
     assert system.state_labels[:6] == ["R_x", "R_y", "R_z", "roll", "pitch", "yaw"]
     assert "q_right_wing_torsion_2" in system.state_labels
@@ -191,15 +190,15 @@ def test_statespace_signals_are_named_and_indexable(twinjet_linear):
     np.testing.assert_allclose(np.squeeze(ours.complex), H[:, 0], rtol=1e-9)
 
 
-def test_cli_and_library_write_one_npz_layout(tmp_path, capsys, twinjet_linear):
+def test_cli_and_library_write_one_npz_layout(tmp_path, capsys, twinjet_case, twinjet_gain):
     from flexloads.dynamics.gust_inputs import strip_delays_along_path
     from flexloads.results import save_linear_model
 
-    model, result, linear = twinjet_linear
+    model, result, linear = twinjet_case
     path = tmp_path / "cli.npz"
     assert main(["linearize", "twinjet", "--out", str(path)]) == 0
     capsys.readouterr()
-    G = lqr_gain(linear.A, linear.B, *paper_weights(linear))
+    G = twinjet_gain
     names, delays = model.structure.coordinate_names, strip_delays_along_path(model, result)
     library = save_linear_model(linear, tmp_path / "library.npz", names, gain=G,
                                 strip_delay=delays)  # fmt: skip

@@ -10,7 +10,6 @@ import xarray as xr
 from models import two_surface_aircraft
 
 from flexloads.cli import main
-from flexloads.control.lqr import lqr_gain, paper_weights
 from flexloads.dynamics.eom import build_flight_model, velocities
 from flexloads.dynamics.gust_inputs import strip_gust_inputs
 from flexloads.dynamics.linearize import linearize
@@ -21,7 +20,6 @@ from flexloads.gust import (
     front_ahead_of,
     von_karman_psd,
 )
-from flexloads.model import load_model
 from flexloads.outputs import output_registry, response_outputs
 from flexloads.response import control_limit_report, fly_gust, peak_responses, turbulence_dataset
 from flexloads.simulate import simulate_linear
@@ -29,13 +27,11 @@ from flexloads.simulate import simulate_linear
 AIRSPEED = 250.0
 
 
-@pytest.fixture(scope="module")
-def twinjet_case():
-    model = build_flight_model(load_model("twinjet"))
-    result = trim(model, TrimCondition(AIRSPEED, 7620.0))
-    linear = linearize(model, result)
-    gain = lqr_gain(linear.A, linear.B, *paper_weights(linear))
-    return model, result, linear, gain
+@pytest.fixture
+def twinjet_case(twinjet_model, twinjet_trim, twinjet_linear, twinjet_gain):
+    # The session's twin-jet at 250 m/s, 7620 m (tests/conftest.py), read only.
+    assert float(np.linalg.norm(twinjet_trim.V[:3])) == pytest.approx(AIRSPEED)
+    return twinjet_model, twinjet_trim, twinjet_linear, twinjet_gain
 
 
 class _FrozenSine:
