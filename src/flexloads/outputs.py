@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from flexloads.dynamics.eom import FlightModel, velocities, velocity_jacobian
+from flexloads.dynamics.linearize import LinearModel
 from flexloads.model.schema import CONTROL_NAMES  # the inputs δu: the columns of B and D
 
 _DEG = float(np.degrees(1.0))
@@ -301,7 +302,7 @@ def output_matrix(
 
 
 def response_outputs(
-    model: FlightModel, linear, gain: NDArray[np.float64] | None = None
+    model: FlightModel, linear: LinearModel, gain: NDArray[np.float64] | None = None
 ) -> OutputMatrix:
     """The outputs of a response with δu = −G δx: C of the loop, the control part closed.
 
