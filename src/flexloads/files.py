@@ -113,5 +113,6 @@ def write_npz(path: str | Path, **arrays: NDArray) -> Path:
     path = Path(path)
     with atomic_destination(path) as temporary:
         with open(temporary, "wb") as stream:  # a file object: savez adds no ".npz"
-            np.savez(stream, **arrays)
+            # allow_pickle named (numpy's default): else the stubs read **arrays as filling it
+            np.savez(stream, allow_pickle=True, **arrays)
     return path

@@ -214,11 +214,11 @@ def reflection_matrix(structure: Structure, tol: float = 1e-8) -> NDArray[np.flo
         P = np.linalg.solve(A2.T @ A2, A2.T @ B2)
     except np.linalg.LinAlgError:
         return None
-    if np.linalg.norm(A2 @ P - B2) > tol * max(np.linalg.norm(B2), 1.0):
+    if np.linalg.norm(A2 @ P - B2) > tol * max(float(np.linalg.norm(B2)), 1.0):
         return None
     # Normally a signed permutation: clean its round-off so that P² = I exactly.
     rounded = np.round(P)
-    return rounded if np.allclose(P, rounded, atol=1e-6) else P
+    return np.asarray(rounded if np.allclose(P, rounded, atol=1e-6) else P, dtype=np.float64)
 
 
 def mirror_operator(
@@ -244,7 +244,7 @@ def mirror_operator(
     if P is None:
         return None
     for X in (structure.M0, structure.K):
-        if np.linalg.norm(P.T @ X @ P - X) > tol * max(np.linalg.norm(X), 1e-300):
+        if np.linalg.norm(P.T @ X @ P - X) > tol * max(float(np.linalg.norm(X)), 1e-300):
             return None
     return P
 

@@ -193,7 +193,7 @@ def control_limit_report(
     """
     times = dataset.time.values
     trim_deflections = trim_deflections or {}
-    out = {}
+    out: dict[str, dict[str, Any]] = {}
     for control in aircraft.controls:
         deflection = dataset[control.name].values
         total = float(trim_deflections.get(control.name, 0.0)) + deflection
@@ -270,7 +270,7 @@ def turbulence_dataset(
         raise ValueError(f"direction must be vertical or lateral, got {direction!r}")
     outputs = response_outputs(model, linear, gain)
     closed = linear.A if gain is None else linear.A - linear.B @ gain
-    roots = np.linalg.eigvals(closed)
+    roots = np.linalg.eigvals(closed).astype(np.complex128)  # real roots give a real array
     # Neutral roots (position, heading: |λ| ≈ 0, as in the stability sweeps) do not enter
     # the outputs; every other root must be damped, or its spectrum is unbounded.
     # Not `scale`: that name is the turbulence scale length L of this function's arguments.

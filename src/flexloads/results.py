@@ -278,7 +278,7 @@ def save_linear_model(
     data = linear_model_dataset(linear, coordinate_names, reduced, gain, strip_delay, attrs)
     if path.suffix == ".nc":
         return write_netcdf(data, path)
-    arrays = {name: data[name].values for name in data.data_vars}
+    arrays = {str(name): data[name].values for name in data.data_vars}
     arrays |= {"states": data.state.values, "full_states": data.full_state.values}
     arrays |= {key: np.array(value) for key, value in data.attrs.items()}
     return write_npz(path, **arrays)

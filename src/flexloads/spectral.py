@@ -185,10 +185,10 @@ def _state_response(
         damping = -roots.real[inside] / np.abs(roots[inside])
         peak = roots.imag[inside][np.argmin(damping)]
         probes.append(int(np.argmin(np.abs(omega - peak))))
-    probes = np.unique(probes)
-    reference = solved(probes)
+    probe_rows = np.unique(probes)
+    reference = solved(probe_rows)
     size = np.abs(reference).max()
-    if np.all(np.isfinite(modal)) and np.abs(modal[probes] - reference).max() <= 1e-7 * size:
+    if np.all(np.isfinite(modal)) and np.abs(modal[probe_rows] - reference).max() <= 1e-7 * size:
         return modal
     return solved(np.arange(len(omega)))
 

@@ -17,6 +17,7 @@ does. Written with arctan rather than arctan2 so that complex-step differentiati
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -140,7 +141,7 @@ def build_strips(aircraft: Aircraft, structure: Structure) -> StripGeometry:
         "position": (0, 3), "aft": (0, 3), "normal": (0, 3), "twist": (0, 3),
         "Phi": (0, 3, n_e), "Theta": (0, 3, n_e), "dcl": (0, 3), "dcm": (0, 3),
     }  # fmt: skip
-    out = {}
+    out: dict[str, Any] = {}
     for key, chunks in parts.items():
         if key == "component":
             out[key] = tuple(name for chunk in chunks for name in chunk)

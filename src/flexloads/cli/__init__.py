@@ -76,7 +76,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return status
     except interrupts.Interrupted as exc:
         print(f"flexloads: {interrupts.message(exc.signum)}", file=sys.stderr)
-        return int(exc.code)
+        return 128 + exc.signum  # the status Interrupted exits with
     except KeyboardInterrupt:  # a SIGINT before the handler was in place
         print(f"flexloads: {interrupts.message(signal.SIGINT)}", file=sys.stderr)
         return 128 + signal.SIGINT

@@ -519,7 +519,7 @@ def _write_sweep(
 ) -> str | None:
     if not args.out:
         return None
-    attrs = {"model": model.aircraft.name, "sweep": what}
+    attrs: dict[str, Any] = {"model": model.aircraft.name, "sweep": what}
     if args.density is None:
         attrs["altitude_m"] = args.altitude
     attrs["density_kg_m3"] = air_density(args.altitude, args.density)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -202,7 +202,7 @@ def _case_attrs(args: argparse.Namespace, model: FlightModel, description: str) 
 
 def _gust_of(args: argparse.Namespace, model: FlightModel) -> tuple[OneMinusCosineGust, str]:
     front = front_ahead_of(model.strips.position)
-    direction = "lateral" if args.lateral else "vertical"
+    direction: Literal["vertical", "lateral"] = "lateral" if args.lateral else "vertical"
     if args.cs25:
         if args.gradient is None:
             raise ModelError("command line", "--cs25", "needs --gradient H (9 to 107 m)")
@@ -283,7 +283,7 @@ def _run_turbulence(args: argparse.Namespace) -> int:
             args.altitude, 1.0 if args.fg is None else args.fg
         )
     result, linear, gain = _linear_case(args, model)
-    direction = "lateral" if args.lateral else "vertical"
+    direction: Literal["vertical", "lateral"] = "lateral" if args.lateral else "vertical"
     description = f"{direction} von Kármán turbulence, U_sigma {intensity:.3f} m/s TAS"
     dataset = turbulence_dataset(model, result, linear, intensity, gain=gain,
                                  direction=direction,

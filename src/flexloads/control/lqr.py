@@ -84,14 +84,14 @@ def lqr_weights(
     Q, R : ndarray
         Q (state_size × state_size), zero but for the first six diagonal entries; R (4 × 4).
     """
-    controls = tuple(float(c) for c in controls)
+    weights = tuple(float(c) for c in controls)
     if not (np.isfinite(rigid) and rigid > 0):
         raise ValueError(f"the rigid-body weight must be positive, got {rigid}")
-    if len(controls) != 4 or not all(np.isfinite(c) and c > 0 for c in controls):
-        raise ValueError(f"four positive control weights are needed, got {controls}")
+    if len(weights) != 4 or not all(np.isfinite(c) and c > 0 for c in weights):
+        raise ValueError(f"four positive control weights are needed, got {weights}")
     Q = np.zeros((state_size, state_size))
     Q[np.arange(6), np.arange(6)] = rigid
-    return Q, np.diag(controls)
+    return Q, np.diag(weights)
 
 
 def paper_weights(linear: LinearModel) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

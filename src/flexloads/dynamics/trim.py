@@ -260,7 +260,7 @@ def is_mirror_symmetric(model: FlightModel, tolerance: float = MIRROR_TOLERANCE)
     f = rhs(model, 0.0, x, u, density)
     f_mirror = rhs(model, 0.0, S @ x, mirror_controls * u, density)
     for block in (slice(0, 3), slice(3, 6), slice(6, 6 + n), slice(6 + n, None)):
-        size = np.linalg.norm(f[block])
+        size = float(np.linalg.norm(f[block]))
         if np.linalg.norm(f_mirror[block] - (S @ f)[block]) > tolerance * max(size, 1e-300):
             return False
     return True

@@ -195,6 +195,6 @@ def static_deformation(
         J = K - complex_step_jacobian(lambda x: _aero_Q(model, V, x, density)[idx], q, idx)
         step = np.linalg.solve(J, -residual)
         q[idx] += step
-        if np.linalg.norm(step) <= tolerance * max(np.linalg.norm(q[idx]), 1e-300):
+        if np.linalg.norm(step) <= tolerance * max(float(np.linalg.norm(q[idx])), 1e-300):
             return q
     raise RuntimeError("static aeroelastic solve did not converge (above divergence?)")

@@ -195,7 +195,7 @@ def parameter_matrices(aircraft: Aircraft, parameters: Sequence[Parameter]) -> P
     for j in range(len(parameters)):
         doubled = np.ones(len(parameters))
         doubled[j] = 2.0
-        other = build_structure(apply_factors(aircraft, parameters, doubled))
+        other = build_structure(apply_factors(aircraft, parameters, doubled.tolist()))
         K_parts.append(other.K - base.K)
         M_parts.append(other.M0 - base.M0)
     return ParameterMatrices(base.K, base.M0, np.array(K_parts), np.array(M_parts))
