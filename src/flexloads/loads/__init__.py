@@ -1,0 +1,24 @@
+"""Structural loads at the stations of every component: summation of forces (SFM) and mode
+displacement (MDM); sign convention and definitions in docs/loads.md."""
+
+from flexloads.loads.displacement import displacement_loads
+from flexloads.loads.steady import trim_loads
+from flexloads.loads.summation import (
+    LoadModel,
+    StationLoads,
+    build_load_model,
+    node_accelerations,
+    summation_loads,
+    total_load,
+)
+
+__all__ = [
+    "LoadModel",
+    "StationLoads",
+    "build_load_model",
+    "displacement_loads",
+    "node_accelerations",
+    "summation_loads",
+    "total_load",
+    "trim_loads",
+]
