@@ -48,12 +48,12 @@ def main() -> None:
           f"{t_sfm / stations * 1e6:.2f} us per station")  # fmt: skip
     print(f"MDM, all stations          {t_mdm * 1e3:8.2f} ms per step")
     one_g = trim_loads(loads, result)
-    print("trim root loads (SFM | MDM):")
+    print("trim root loads, SFM | MDM (N, N m):")
     for name, v in one_g.items():
         m = mdm[name]
-        print(f"  {name:14s} shear {v['shear'][0]:11.1f} | {m['shear'][0]:11.1f} N   "
-              f"bending {v['bending'][0]:11.1f} | {m['bending'][0]:11.1f} N m   "
-              f"torsion(e.a) {v['torsion_ea'][0]:10.1f} | {m['torsion_ea'][0]:10.1f} N m")  # fmt: skip
+        cells = [f"{key} {v[key][0]:11.1f} | {m[key][0]:11.1f}" for key in
+                 ("shear", "bending", "torsion_ea")]  # fmt: skip
+        print(f"  {name:14s} " + "   ".join(cells))
 
 
 if __name__ == "__main__":
