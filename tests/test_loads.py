@@ -253,3 +253,52 @@ def test_stations_outside_a_beam_are_refused():
         build_load_model(model, {"wing": [7.0]})
     with pytest.raises(ValueError, match="unknown component"):
         build_load_model(model, {"tail": [1.0]})
+
+
+def test_linear_load_rows_match_sfm_on_the_linear_history(twinjet):
+    from flexloads.dynamics.gust_inputs import strip_gust_inputs
+    from flexloads.loads.linear import linear_loads
+    from flexloads.simulate import simulate_linear
+
+    model, result, loads = twinjet
+    linear = linearize(model, result)
+    rows = linear_loads(loads, linear, result.density)
+    assert rows.C.shape == (len(rows.y0), model.state_size) and len(set(rows.labels)) == len(
+        rows.y0
+    )
+    dt = 0.01
+    times = np.arange(0.0, 0.4, dt)
+    errors = []
+    for amplitude in (1.0, 0.5):
+        gust = OneMinusCosineGust(amplitude, 30.0, front=10.0)
+        w_held = strip_gust_inputs(model, result, gust, times + dt / 2)
+        # An elevator pulse with the gust, so that the D rows are exercised too.
+        u = np.zeros((len(times), 4))
+        u[(times > 0.1) & (times < 0.2), 0] = np.radians(0.2) * amplitude
+        inputs = np.hstack([w_held, u])
+        dx = simulate_linear(linear.A, np.hstack([linear.E, linear.B]), inputs, dt)
+        w = strip_gust_inputs(model, result, gust, times)
+        y = rows.y0 + dx @ rows.C.T + u @ rows.D.T + w @ rows.F.T
+        exact = []
+        for k in range(len(times)):
+            x, controls = linear.x0 + dx[k], linear.u0 + u[k]
+            wind = _column_wind(w[k])
+            xdot = rhs(model, 0.0, x, controls, result.density, wind)
+            got = summation_loads(loads, x, xdot, controls, result.density, 0.0, wind)
+            exact.append(np.concatenate([got[c].values.T.ravel() for c in loads.cuts]))
+        increment = np.abs(y - rows.y0).max()
+        errors.append(np.abs(y - np.array(exact)).max() / increment)
+    # First order: the relative difference halves with the amplitude (measured 3.4e-4 at
+    # 1 m/s with the pulse, docs/loads.md).
+    assert errors[0] < 1e-3
+    assert errors[1] == pytest.approx(errors[0] / 2, rel=0.1)
+
+
+def _column_wind(w):
+    # Upward gust w_k at strip k, the input of the linear model's E.
+    def wind(positions, t):
+        out = np.zeros(positions.shape, dtype=np.result_type(positions, w))
+        out[:, 2] = -w
+        return out
+
+    return wind

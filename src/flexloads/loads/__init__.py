@@ -2,6 +2,7 @@
 displacement (MDM); sign convention and definitions in docs/loads.md."""
 
 from flexloads.loads.displacement import displacement_loads
+from flexloads.loads.linear import LinearLoads, linear_loads
 from flexloads.loads.steady import trim_loads
 from flexloads.loads.summation import (
     LoadModel,
@@ -13,10 +14,12 @@ from flexloads.loads.summation import (
 )
 
 __all__ = [
+    "LinearLoads",
     "LoadModel",
     "StationLoads",
     "build_load_model",
     "displacement_loads",
+    "linear_loads",
     "node_accelerations",
     "summation_loads",
     "total_load",
