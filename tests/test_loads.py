@@ -197,8 +197,10 @@ def test_free_aircraft_balances_in_trim_and_through_a_gust(twinjet):
     linear = linearize(model, result)
     gust = OneMinusCosineGust(5.0, 15.0, front=0.0)
     times = np.array([0.0, 0.04, 0.08])
+    # The balance holds at any state: a loose tolerance keeps the integration short.
     solution = simulate_nonlinear(model, linear.x0, linear.u0, result.density, times, wind=gust,
-                                  jacobian=linear.A, drift=linear.drift)  # fmt: skip
+                                  jacobian=linear.A, drift=linear.drift, rtol=1e-6,
+                                  atol=1e-8)  # fmt: skip
     moved = 0.0
     for t, x in zip(times, solution.states, strict=True):
         xdot = rhs(model, t, x, result.controls, result.density, gust)
