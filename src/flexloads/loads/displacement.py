@@ -91,7 +91,7 @@ def displacement_loads(
         b_lo, _, l_lo = _moments(beam, q, lo, paper)
         b_hi, _, l_hi = _moments(beam, q, hi, paper)
         cols = [-(b_hi - b_lo) / (hi - lo), bending, torsion]
-        names = MDM_NAMES
+        names: tuple[str, ...] = MDM_NAMES
         if beam.dofs.lateral is not None:
             cols += [-(l_hi - l_lo) / (hi - lo), lateral]
             names = names + MDM_LATERAL

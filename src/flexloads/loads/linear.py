@@ -57,7 +57,8 @@ class LinearLoads:
     @property
     def labels(self) -> tuple[str, ...]:
         """Signal names, ``<component>.<load>.<station index>`` (python-control accepts them)."""
-        out, index = [], {}
+        out: list[str] = []
+        index: dict[tuple[str, str], int] = {}
         for c, name in zip(self.component, self.load, strict=True):
             k = index.get((c, name), 0)
             index[(c, name)] = k + 1

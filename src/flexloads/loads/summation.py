@@ -231,7 +231,8 @@ def build_load_model(model: FlightModel, stations: dict[str, ArrayLike] | None =
         own_s = strip_component == name
         if own_s.any():
             rs = strips.station[own_s]
-            if beam.component.strips.width is None:
+            # own strips: the component has a strips table (None only narrows the type)
+            if beam.component.strips is None or beam.component.strips.width is None:
                 lo_s, hi_s = _bounds(rs, L)
             else:
                 lo_s = np.maximum(rs - 0.5 * strips.width[own_s], 0.0)
