@@ -530,9 +530,7 @@ CONTROL_NAMES: tuple[str, ...] = (*SURFACE_NAMES, "throttle")
 class Control(_Frozen):
     """A control: elevator, aileron or rudder, as strip increments."""
 
-    name: SurfaceName = Field(
-        description="Which control (one of each at most)."
-    )
+    name: SurfaceName = Field(description="Which control (one of each at most).")
     limit_deg: float = Field(25.0, gt=0.0, le=90.0, description="Deflection limit, ± (deg).")
     rate_limit_deg_s: float = Field(60.0, gt=0.0, le=1000.0, description="Rate limit, ± (deg/s).")
     surfaces: tuple[ControlSurface, ...] = Field(min_length=1, description="Where it acts.")
