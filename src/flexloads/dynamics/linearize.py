@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from flexloads.derivatives import complex_step_jacobian
-from flexloads.dynamics.eom import FlightModel, rhs
+from flexloads.dynamics.eom import FlightModel, WindField, rhs
 from flexloads.dynamics.trim import TrimResult
 
 
@@ -75,8 +75,22 @@ def trimmed_state(model: FlightModel, trim: TrimResult) -> NDArray[np.float64]:
     return model.state_from_velocities(np.zeros(3), trim.angles, trim.q, trim.V)
 
 
-def _strip_wind(w: NDArray, lateral: bool = False):
-    # Gust w_k at strip k, whatever its position: upward (inertial −z) or to starboard (+y).
+def strip_wind(w: NDArray, lateral: bool = False) -> WindField:
+    """The wind field whose gust at strip k is w_k, wherever the strip is: the input of E.
+
+    Parameters
+    ----------
+    w : ndarray, shape (n_strips,)
+        Gust velocity at each strip (m/s; complex for a complex-step derivative).
+    lateral : bool, optional
+        To starboard (+y, the input of ``E_lateral``) instead of upward (inertial −z).
+
+    Returns
+    -------
+    callable
+        Inertial positions (n_strips, 3) and time (s) to the inertial air velocity.
+    """
+
     def wind(positions: NDArray, t: float) -> NDArray:
         out = np.zeros(positions.shape, dtype=np.result_type(positions, w))
         if lateral:
@@ -110,11 +124,9 @@ def linearize(model: FlightModel, trim: TrimResult) -> LinearModel:
     A = complex_step_jacobian(lambda x: rhs(model, 0.0, x, u0, density), x0)
     B = complex_step_jacobian(lambda u: rhs(model, 0.0, x0, u, density), u0)
     still = np.zeros(n_w)
-    E = complex_step_jacobian(
-        lambda w: rhs(model, 0.0, x0, u0, density, wind=_strip_wind(w)), still
-    )
+    E = complex_step_jacobian(lambda w: rhs(model, 0.0, x0, u0, density, wind=strip_wind(w)), still)
     E_lateral = complex_step_jacobian(
-        lambda w: rhs(model, 0.0, x0, u0, density, wind=_strip_wind(w, True)), still
+        lambda w: rhs(model, 0.0, x0, u0, density, wind=strip_wind(w, True)), still
     )
     drift = rhs(model, 0.0, x0, u0, density)
     return LinearModel(A=A, B=B, E=E, E_lateral=E_lateral, x0=x0, u0=u0, drift=drift)

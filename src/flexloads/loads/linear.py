@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from flexloads.derivatives import complex_step_jacobian
 from flexloads.dynamics.eom import rhs
-from flexloads.dynamics.linearize import LinearModel
+from flexloads.dynamics.linearize import LinearModel, strip_wind
 from flexloads.loads.summation import LOAD_UNITS, LoadModel, load_names, summation_loads
 
 
@@ -66,17 +66,6 @@ class LinearLoads:
         return tuple(out)
 
 
-def _strip_wind(w: NDArray, lateral: bool = False):
-    # The gust input of the linear model's E: w_k at strip k, upward (inertial −z) or
-    # starboard (+y), wherever the strip is.
-    def wind(positions: NDArray, t: float) -> NDArray:
-        out = np.zeros(positions.shape, dtype=np.result_type(positions, w))
-        out[:, 1 if lateral else 2] = w if lateral else -w
-        return out
-
-    return wind
-
-
 def _stack(loads: LoadModel, x, u, density, wind=None) -> NDArray:
     xdot = rhs(loads.model, 0.0, x, u, density, wind)
     got = summation_loads(loads, x, xdot, u, density, 0.0, wind)
@@ -117,9 +106,9 @@ def linear_loads(loads: LoadModel, linear: LinearModel, density: float) -> Linea
         y0=_stack(loads, x0, u0, density),
         C=complex_step_jacobian(lambda x: _stack(loads, x, u0, density), x0),
         D=complex_step_jacobian(lambda u: _stack(loads, x0, u, density), u0),
-        F=complex_step_jacobian(lambda w: _stack(loads, x0, u0, density, _strip_wind(w)), still),
+        F=complex_step_jacobian(lambda w: _stack(loads, x0, u0, density, strip_wind(w)), still),
         F_lateral=complex_step_jacobian(
-            lambda w: _stack(loads, x0, u0, density, _strip_wind(w, True)), still
+            lambda w: _stack(loads, x0, u0, density, strip_wind(w, True)), still
         ),
     )
 
