@@ -1,4 +1,5 @@
-"""Every `flexloads` command in the README's ```bash blocks runs as written and exits 0.
+"""Every `flexloads` command in the README's ```bash blocks runs as written and exits 0, and
+every ```python block runs and prints.
 
 End to end, in-process (the console script is `flexloads.cli:main`), each in a fresh
 working directory where `examples/` is the repository's, as it is from the repository
@@ -68,3 +69,22 @@ def test_readme_command_runs_as_written(argv, tmp_path, monkeypatch, capsys):
     status = main(list(argv))
     err = capsys.readouterr().err
     assert status == 0, err
+
+
+PYTHON_BLOCKS = re.findall(
+    r"^```python\n(.*?)^```", (ROOT / "README.md").read_text(encoding="utf-8"),
+    flags=re.DOTALL | re.MULTILINE,
+)  # fmt: skip
+
+
+def test_the_readme_has_python_to_run():
+    assert PYTHON_BLOCKS
+
+
+@pytest.mark.parametrize(
+    "code", PYTHON_BLOCKS, ids=[f"python-{i}" for i in range(len(PYTHON_BLOCKS))]
+)
+def test_readme_python_runs_as_written(code, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    exec(compile(code, "README.md", "exec"), {"__name__": "__readme__"})
+    assert capsys.readouterr().out  # each block prints what it shows
