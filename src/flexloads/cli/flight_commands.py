@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import xarray as xr
 
 from flexloads.atmosphere import air_density, isa
 from flexloads.cli.common import (
@@ -35,6 +36,7 @@ from flexloads.dynamics.gust_inputs import strip_delays_along_path
 from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.reduction import reduce_linear_model
 from flexloads.dynamics.trim import DEFAULT_FREE, MACH_LIMIT, TrimCondition, TrimError, trim
+from flexloads.loads import StationLoads, build_load_model, trim_loads
 from flexloads.model import ModelError
 from flexloads.modes import reduce_model, solve_modes
 from flexloads.results import save_linear_model, stability_dataset, write_netcdf
@@ -67,7 +69,9 @@ def register(sub: Any) -> None:
         description="Trim the flexible aircraft in steady flight (level, climbing or pulling "
         "up). Prints the attitude, the controls, the residual and the tip deflection and "
         "twist of every component (--json: one JSON document with the deformation at every "
-        "station); writes no file.",
+        "station). With --loads, also the loads of the trimmed state by summation of forces "
+        "(docs/loads.md): the root loads of every component (--json: the distributions at "
+        "every station; --out FILE.nc: them as netCDF).",
     )
     add_model_argument(trim_cmd)
     add_flight_condition(trim_cmd)
@@ -86,8 +90,19 @@ def register(sub: Any) -> None:
         help=f"hold a variable at a value: angles in [-{FIX_ANGLE_LIMIT:g}, "
         f"{FIX_ANGLE_LIMIT:g}] deg, throttle in [0, {FIX_THROTTLE_LIMIT:g}]; repeatable",
     )  # fmt: skip
+    trim_cmd.add_argument(
+        "--loads",
+        action="store_true",
+        help="the shear, bending and torsion (SFM) at every station of every component, "
+        "at the trim's load factor",
+    )
+    trim_cmd.add_argument(
+        "--out",
+        metavar="FILE.nc",
+        help="with --loads: write the load distributions to FILE.nc (its folder is made)",
+    )
     trim_cmd.add_argument("--json", action="store_true", help="print one JSON document")
-    trim_cmd.set_defaults(run=_run_trim)
+    trim_cmd.set_defaults(run=_run_trim, check=_check_trim)
 
     div = sub.add_parser(
         "divergence",
@@ -168,6 +183,13 @@ def _check_flutter(args: argparse.Namespace) -> None:
         check_output_file(args.out, (".nc",))
 
 
+def _check_trim(args: argparse.Namespace) -> None:
+    if args.out is not None:
+        if not args.loads:
+            raise ModelError("command line", "--out", "writes the loads: add --loads")
+        check_output_file(args.out, (".nc",))
+
+
 def _check_linearize(args: argparse.Namespace) -> None:
     if args.out is not None:
         check_output_file(args.out, (".npz", ".nc"))
@@ -242,6 +264,17 @@ def _run_trim(args: argparse.Namespace) -> int:
         "ea_offset_m": args.ea_offset,
         "components": components,
     }
+    loads = trim_loads(build_load_model(model), result) if args.loads else None
+    if loads is not None:
+        document["loads"] = _loads_document(loads)
+        document["out"] = None
+        if args.out is not None:
+            attrs = {"model": model.aircraft.name, "airspeed_m_s": args.airspeed,
+                     "altitude_m": args.altitude, "load_factor": args.load_factor,
+                     "flight_path_deg": v["flight_path"]}  # fmt: skip
+            if args.ea_offset is not None:
+                attrs["ea_offset_m"] = args.ea_offset
+            document["out"] = str(write_netcdf(_loads_dataset(loads, attrs), args.out))
     if args.json:
         print(json.dumps(document, indent=2))
         return 0
@@ -261,7 +294,65 @@ def _run_trim(args: argparse.Namespace) -> int:
     print(f"{'component':>16} {'tip deflection (m)':>19} {'tip twist (deg)':>16}")
     for name, c in components.items():
         print(f"{name:>16} {c['deflection_m'][-1]:>19.4f} {c['twist_deg'][-1]:>16.4f}")
+    if loads is not None:
+        _print_root_loads(loads, args.load_factor)
+        if document["out"]:
+            print(f"load distributions written to {document['out']}")
     return 0
+
+
+_ROOT_COLUMNS = (
+    ("shear", "shear (N)"),
+    ("bending", "bending (N m)"),
+    ("torsion", "torsion (N m)"),
+    ("lateral_shear", "lat. shear (N)"),
+    ("lateral_bending", "lat. bending (N m)"),
+)
+
+
+def _print_root_loads(loads: dict[str, StationLoads], load_factor: float) -> None:
+    # Root (station 0) loads, the sizing ones; lateral columns blank where a beam has none.
+    print(f"Root loads at load factor {load_factor:g} (SFM; signs: docs/loads.md)")
+    print(f"{'component':>16}" + "".join(f" {title:>18}" for _, title in _ROOT_COLUMNS))
+    for name, station_loads in loads.items():
+        cells = [
+            # + 0.0: a load that rounds to zero prints 0.0, not -0.0
+            f"{round(float(station_loads[key][0]), 1) + 0.0:>18.1f}"
+            if key in station_loads.names
+            else f"{'':>18}"
+            for key, _ in _ROOT_COLUMNS
+        ]
+        print(f"{name:>16} " + " ".join(cells))
+
+
+def _loads_document(loads: dict[str, StationLoads]) -> dict[str, Any]:
+    # One units object for all: every component uses the same names for the same loads.
+    units: dict[str, str] = {"station_m": "m"}
+    components: dict[str, dict[str, list[float]]] = {}
+    for name, station_loads in loads.items():
+        entry = {"station_m": [float(r) for r in station_loads.station]}
+        for key, unit in zip(station_loads.names, station_loads.units, strict=True):
+            entry[key] = [float(value) for value in station_loads[key]]
+            units[key] = unit
+        components[name] = entry
+    return {"method": "sfm", "units": units, "components": components}
+
+
+def _loads_dataset(loads: dict[str, StationLoads], attrs: dict[str, Any]) -> xr.Dataset:
+    # Components have different station counts: one station dimension per component and one
+    # variable per component and load, named "<component>.<load>" ("/" is not allowed in
+    # netCDF names, where it separates groups).
+    variables: dict[str, Any] = {}
+    coords: dict[str, Any] = {}
+    for name, station_loads in loads.items():
+        dim = f"{name}.station"
+        coords[dim] = (dim, station_loads.station, {"units": "m", "long_name": f"station "
+                       f"along the {name} reference axis from its root"})  # fmt: skip
+        for key, unit in zip(station_loads.names, station_loads.units, strict=True):
+            variables[f"{name}.{key}"] = (dim, station_loads[key], {"units": unit,
+                                          "component": name, "load": key})  # fmt: skip
+    dataset_attrs = {"method": "sfm", "sign_convention": "docs/loads.md"} | attrs
+    return xr.Dataset(variables, coords=coords, attrs=dataset_attrs)
 
 
 def _speed_of_sound(args: argparse.Namespace) -> float:
