@@ -23,6 +23,7 @@ from flexloads.model.schema import (
     ControlSurface,
     Damping,
     Engine,
+    MonitoringStationEntry,
     PointMass,
     Sections,
     Strips,
@@ -49,6 +50,7 @@ _TABLES: list[tuple[str, type[BaseModel], str]] = [
     ("[[controls]]", Control, ""),
     ("[[controls.surfaces]]", ControlSurface, ""),
     ("[[engines]]", Engine, ""),
+    ("[[monitoring_stations]]", MonitoringStationEntry, ""),
 ]
 
 _HEADER = f"""# Model file reference

@@ -580,6 +580,32 @@ class Damping(_Frozen):
     ratio: float = Field(0.0, ge=0.0, lt=1.0, description="Modal damping ratio (-).")
 
 
+class MonitoringStationEntry(_Frozen):
+    """A named station along a component's r.a where loads are monitored (docs/loads.md)."""
+
+    name: str = Field(
+        min_length=1,
+        description="Unique name of the station, used on the command line (--station NAME) "
+        "and in results; no '/' (it separates the parts of an output's name), no '@' "
+        "(reserved for the default stations, COMPONENT@root and COMPONENT@0.25).",
+    )
+    component: str = Field(min_length=1, description="Component whose r.a carries it.")
+    station: float = Field(
+        ge=0.0,
+        le=LARGEST_LENGTH,
+        description="Position along that component's r.a from its root (m), within [0, length].",
+    )
+
+    @model_validator(mode="after")
+    def _check_name(self) -> MonitoringStationEntry:
+        for character in "/@":
+            if character in self.name:
+                raise ValueError(f"name: {self.name!r} must not contain {character!r}")
+        if not self.name.strip() or not self.name.isprintable():
+            raise ValueError(f"name: {self.name!r} must be printable and not blank")
+        return self
+
+
 class Aircraft(_Frozen):
     """The whole model file."""
 
@@ -600,6 +626,11 @@ class Aircraft(_Frozen):
     point_masses: tuple[PointMass, ...] = Field((), description="Concentrated masses.")
     controls: tuple[Control, ...] = Field((), description="Elevator, aileron and rudder.")
     engines: tuple[Engine, ...] = Field((), description="Engines (thrust).")
+    monitoring_stations: tuple[MonitoringStationEntry, ...] = Field(
+        (),
+        description="Named stations where loads are monitored, besides the default ones "
+        "(the root of every component; 25, 50 and 75 % of the span of wings and tails).",
+    )
 
     @model_validator(mode="after")
     def _check_tree(self) -> Aircraft:
@@ -674,6 +705,19 @@ class Aircraft(_Frozen):
                 raise ValueError(f"engines[{e.name}].component: unknown component {e.component!r}")
             if e.station > by_name[e.component].length * (1.0 + 1e-12):
                 raise ValueError(f"engines[{e.name}].station: beyond the length of {e.component!r}")
+        seen_stations: set[str] = set()
+        for m in self.monitoring_stations:
+            where = f"monitoring_stations[{m.name}]"
+            if m.name in seen_stations:
+                raise ValueError(f"{where}.name: duplicate monitoring-station name")
+            seen_stations.add(m.name)
+            if m.component not in by_name:
+                raise ValueError(f"{where}.component: unknown component {m.component!r}")
+            if m.station > by_name[m.component].length * (1.0 + 1e-12):
+                raise ValueError(
+                    f"{where}.station: {m.station} lies beyond the length "
+                    f"{by_name[m.component].length} of {m.component!r}"
+                )
         return self
 
     def component(self, name: str) -> Component:
