@@ -72,15 +72,22 @@ def test_first_twelve_shape_functions_are_within_10_percent_of_table_3(twinjet):
 
 def test_first_four_shapes_are_those_of_table_3(twinjet):
     _, _, modes = twinjet
-    assert [label.text for label in modes.labels[6:10]] == [s for _, s in TABLE_3[:4]]
+    assert [label.primary_text for label in modes.labels[6:10]] == [s for _, s in TABLE_3[:4]]
+    # The third splits its strain energy evenly with the aft fuselage (docs/twinjet.md).
+    assert [label.text for label in modes.labels[6:10]] == [
+        "First symmetric W-B", "First asymmetric W-B", "First symmetric H-B/F-B",
+        "First asymmetric H-B",
+    ]  # fmt: skip
 
 
 def test_fifth_and_sixth_are_the_tail_fuselage_partners_of_the_third_and_fourth(twinjet):
-    # Table 3 calls them second H-B; here the same coupled motion carries more strain
-    # energy in the aft fuselage than in the tailplane (docs/twinjet.md).
+    # Table 3 calls them second H-B; here the same coupled motion carries at least as much
+    # strain energy in the aft fuselage as in the tailplane (docs/twinjet.md): the fifth is
+    # F-B, the sixth an even split, F-B/H-B.
     _, _, modes = twinjet
     fifth, sixth = modes.labels[10:12]
     assert (fifth.symmetry, sixth.symmetry) == ("antisymmetric", "symmetric")
+    assert (fifth.text, sixth.text) == ("First asymmetric F-B", "First symmetric F-B/H-B")
     for j in (10, 11):
         share = modes.energy[j]
         assert share[("F", "bending")] >= share[("H", "bending")] > 0.1

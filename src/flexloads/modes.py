@@ -29,6 +29,13 @@ _RIGID_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 _REFLECT = np.diag([1.0, -1.0, 1.0])
 
 
+# A mode is labelled by two components when the second holds at least this fraction of the
+# first one's strain energy (docs/theory.md, "Labels"): the leader then has at most 54 % of the
+# pair's energy, and the gap on the tuned twin-jet (0.93 and above against 0.80 and below)
+# keeps the labels from flipping with small model changes.
+COUPLED_SHARE_RATIO = 0.85
+
+
 @dataclass(frozen=True)
 class ModeLabel:
     """What a mode predominantly is.
@@ -36,29 +43,71 @@ class ModeLabel:
     Attributes
     ----------
     group : str
-        "F", "W", "H", "V" (fuselage, wings, horizontal tail, vertical tail) or "rigid".
+        "F", "W", "H", "V" (fuselage, wings, horizontal tail, vertical tail) or "rigid": the
+        primary component, the one holding the largest share of strain energy.
     deformation : str
         "bending", "torsion", or the rigid motion ("surge", ..., "yaw").
     symmetry : str or None
         "symmetric", "antisymmetric", or None where the aircraft has no mirror symmetry.
     order : int
         1 for the first mode of this group, deformation and symmetry, 2 for the second...
+        (counted by the primary component, coupled or not).
+    partner : tuple of (str, str), or None
+        (group, deformation) of the second component where no component dominates (its
+        strain energy at least `COUPLED_SHARE_RATIO` times the primary one's); None otherwise.
     """
 
     group: str
     deformation: str
     symmetry: str | None
     order: int
+    partner: tuple[str, str] | None = None
 
     @property
-    def text(self) -> str:
-        """The label in the words of Table 3, e.g. "First asymmetric W-B"."""
+    def primary_text(self) -> str:
+        """The label of the primary component alone, e.g. "First symmetric H-B"."""
         if self.group == "rigid":
             return f"Rigid-body {self.deformation}"
         ordinal = _ORDINALS[self.order - 1] if self.order <= len(_ORDINALS) else f"{self.order}th"
         # Table 3 says "asymmetric" for antisymmetric.
         sym = {"symmetric": " symmetric", "antisymmetric": " asymmetric", None: ""}[self.symmetry]
         return f"{ordinal}{sym} {self.group}-{self.deformation[0].upper()}"
+
+    @property
+    def text(self) -> str:
+        """The label in the words of Table 3, e.g. "First asymmetric W-B", or with both
+        components where neither dominates, e.g. "First symmetric H-B/F-B"."""
+        if self.partner is None:
+            return self.primary_text
+        group, deformation = self.partner
+        return f"{self.primary_text}/{group}-{deformation[0].upper()}"
+
+
+def find_label(labels: tuple[ModeLabel, ...] | list[ModeLabel], text: str) -> int | None:
+    """Index of the mode a label names, by its primary component.
+
+    "First symmetric H-B" and "First symmetric H-B/F-B" both name the mode whose primary
+    label is "First symmetric H-B", whether it is coupled or not: the partner comes and goes
+    as a mode's strain-energy split crosses `COUPLED_SHARE_RATIO` (in tuning, say), the
+    primary label with its ordinal is unique.
+
+    Parameters
+    ----------
+    labels : sequence of ModeLabel
+        The labels of the modes, in order.
+    text : str
+        A label as `ModeLabel.text` or `ModeLabel.primary_text` writes it.
+
+    Returns
+    -------
+    int or None
+        0-based index into `labels`, or None where no mode has that primary label.
+    """
+    primary = text.split("/", 1)[0].strip()
+    for i, label in enumerate(labels):
+        if label.primary_text == primary:
+            return i
+    return None
 
 
 @dataclass(frozen=True)
@@ -312,13 +361,26 @@ def _strain_energy_split(
     return out
 
 
-def _label(split: dict[tuple[str, str], float]) -> tuple[str, str]:
+def _label(
+    split: dict[tuple[str, str], float],
+) -> tuple[str, str, tuple[str, str] | None]:
     groups: dict[str, float] = {}
     for (group, _), value in split.items():
         groups[group] = groups.get(group, 0.0) + value
-    group = max(groups, key=lambda g: groups[g])
-    deformation = "bending" if split[(group, "bending")] >= split[(group, "torsion")] else "torsion"
-    return group, deformation
+
+    def deformation(group: str) -> str:
+        return "bending" if split[(group, "bending")] >= split[(group, "torsion")] else "torsion"
+
+    # Stable sort: on an exact tie the first group in the structure's beam order leads, as
+    # max() chose before coupled labels existed.
+    ranked = sorted(groups, key=lambda g: -groups[g])
+    first = ranked[0]
+    partner = None
+    if len(ranked) > 1 and groups[first] > 0.0:
+        second = ranked[1]
+        if groups[second] >= COUPLED_SHARE_RATIO * groups[first]:
+            partner = (second, deformation(second))
+    return first, deformation(first), partner
 
 
 def clamped_coordinates(structure: Structure, clamped: str) -> NDArray[np.int_]:
@@ -409,11 +471,12 @@ def solve_modes(
             sym = None if P is None else ("symmetric", "antisymmetric")[j % 2]
             labels.append(ModeLabel("rigid", _RIGID_NAMES[j], sym, 1))
             continue
-        group, deformation = _label(split[j])
+        group, deformation, partner = _label(split[j])
         sym = symmetry[j] if j < len(symmetry) else None
+        # Ordinals count by the primary component, so a primary label stays unique.
         key = (group, deformation, sym)
         seen[key] = seen.get(key, 0) + 1
-        labels.append(ModeLabel(group, deformation, sym, seen[key]))
+        labels.append(ModeLabel(group, deformation, sym, seen[key], partner))
     return Modes(
         eigenvalues=lam,
         shapes=D,

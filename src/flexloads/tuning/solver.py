@@ -17,7 +17,7 @@ from scipy.optimize import least_squares
 from flexloads.mode_tracking import mac_matrix, track_modes
 from flexloads.model.loading import ModelError
 from flexloads.model.schema import Aircraft
-from flexloads.modes import Modes, reflection_matrix, solve_modes
+from flexloads.modes import Modes, find_label, reflection_matrix, solve_modes
 from flexloads.structure import build_structure
 from flexloads.tuning.parameters import (
     ParameterMatrices,
@@ -159,10 +159,10 @@ class _Problem:
                                  f"{target.index} is not an elastic mode (rows "
                                  f"{modes.n_rigid + 1} to {len(modes.labels)})")  # fmt: skip
             return target.index - 1
-        texts = [label.text for label in modes.labels]
-        if target.mode not in texts:
+        found = find_label(modes.labels, target.mode)
+        if found is None:
             raise ModelError(self.source, f"{where}.mode", f"no mode labelled {target.mode!r}")
-        return texts.index(target.mode)
+        return found
 
     def paired(self, factors: NDArray[np.float64]) -> tuple[Modes, NDArray[np.int_]]:
         key = np.asarray(factors, dtype=float).tobytes()
@@ -171,16 +171,17 @@ class _Problem:
         modes = self._modes(factors)
         self.evaluations += 1
         _, M = self.matrices.at(factors)
-        texts = [label.text for label in modes.labels]
         chosen = np.zeros(len(self.spec.targets), dtype=int)
         by_index = [i for i, t in enumerate(self.spec.targets) if t.mode is None]
         for i, t in enumerate(self.spec.targets):
             if t.mode is not None:
-                if t.mode not in texts:
+                # By the primary label: a coupled partner may come and go while tuning.
+                found = find_label(modes.labels, t.mode)
+                if found is None:
                     raise ModelError(self.source, f"targets[{i}].mode",
                                      f"the mode labelled {t.mode!r} was lost while tuning; "
                                      "pair it by index instead")  # fmt: skip
-                chosen[i] = texts.index(t.mode)
+                chosen[i] = found
         if by_index:
             # Follow each mode by its shape from the last point evaluated (modes may cross),
             # one mode per target: an assignment on the MAC matrix.

@@ -23,7 +23,9 @@ class Target(_Frozen):
     mode: str | None = Field(
         None,
         description='Label of the mode as printed by flexloads modes, e.g. "First symmetric '
-        'W-B"; the mode of that label is paired with the target at every iteration.',
+        'W-B"; the mode of that label is paired with the target at every iteration, by its '
+        'primary component: "First symmetric H-B" and "First symmetric H-B/F-B" name the same '
+        "mode, coupled or not.",
     )
     index: int | None = Field(
         None,
