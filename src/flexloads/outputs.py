@@ -23,16 +23,24 @@ controls directly) are added by appending `Output` records; nothing else changes
 from __future__ import annotations
 
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from flexloads.dynamics.eom import FlightModel, velocities, velocity_jacobian
 from flexloads.dynamics.linearize import LinearModel
+from flexloads.dynamics.trim import TrimResult
+from flexloads.loads.linear import LinearLoads, linear_loads
+from flexloads.loads.steady import trim_loads
+from flexloads.loads.summation import LOAD_UNITS, LoadModel, build_load_model
 from flexloads.model.schema import CONTROL_NAMES  # the inputs δu: the columns of B and D
+
+if TYPE_CHECKING:  # only its attributes name, component and station_m are read
+    from flexloads.loads.stations import MonitoringStation
 
 _DEG = float(np.degrees(1.0))
 
@@ -221,6 +229,163 @@ def output_registry(model: FlightModel) -> tuple[Output, ...]:
     return tuple(outputs)
 
 
+# The station loads a response reports, in the order of the ``load`` dimension; a load a
+# component does not have (lateral loads of a wing) is NaN there.
+STATION_LOADS: tuple[str, ...] = ("shear", "bending", "torsion", "lateral_shear",
+                                  "lateral_bending")  # fmt: skip
+_LOAD_MEANING = {
+    "shear": "vertical shear force, upward (along the normal) negative",
+    "bending": "bending moment, positive when the upper fibre is in tension",
+    "torsion": "torsion about the cut's r.a point, nose up positive",
+    "lateral_shear": "lateral shear force, along aft (starboard on a fuselage) negative",
+    "lateral_bending": "lateral bending moment, positive when the aft-side fibre is in tension",
+}
+
+
+@dataclass(frozen=True)
+class StationLoadOutputs:
+    """The loads at monitoring stations as outputs: rows about a trim and its 1-g values.
+
+    Attributes
+    ----------
+    stations : tuple of MonitoringStation
+        The stations, in the order of the ``station`` dimension.
+    loads : LoadModel
+        Summation matrices of those stations only (the SFM a nonlinear history needs).
+    rows : LinearLoads
+        The linear rows of every load of `loads` (`flexloads.loads.linear.linear_loads`).
+    outputs : tuple of Output
+        ``load/<station>/<load>`` for each station and each load of `STATION_LOADS` its
+        component has (N or N m): the increment about the trim, y = C δx + D δu + F w.
+    index : ndarray of int, shape (s, 5)
+        Per station and load of `STATION_LOADS`, the position in `outputs` (−1: none).
+    sfm_index : ndarray of int, shape (s, 5)
+        The same, in `rows` (the rows of `summation_loads` flattened component by
+        component, load by load, station by station).
+    one_g : ndarray, shape (s, 5)
+        The trim's loads by SFM (`flexloads.loads.steady.trim_loads`), NaN where none.
+    """
+
+    stations: tuple[MonitoringStation, ...]
+    loads: LoadModel
+    rows: LinearLoads
+    outputs: tuple[Output, ...]
+    index: NDArray[np.int_]
+    sfm_index: NDArray[np.int_]
+    one_g: NDArray[np.float64]
+
+    @property
+    def units(self) -> tuple[str, ...]:
+        """Units of the loads of `STATION_LOADS` (N, N m)."""
+        return tuple(LOAD_UNITS[name] for name in STATION_LOADS)
+
+    def arrange(self, values: NDArray[np.float64], index: NDArray[np.int_]) -> NDArray[np.float64]:
+        """Columns of `values` placed over (station, load), NaN where a load is absent.
+
+        Parameters
+        ----------
+        values : ndarray, shape (..., m)
+            Values per output (`index` into `outputs`) or per SFM row (`sfm_index`).
+        index : ndarray of int, shape (s, 5)
+            `index` or `sfm_index`.
+
+        Returns
+        -------
+        ndarray, shape (..., s, 5)
+            The same values by station and load (N, N·m).
+        """
+        return _arrange(values, index)
+
+
+def _arrange(values: NDArray[np.float64], index: NDArray[np.int_]) -> NDArray[np.float64]:
+    values = np.asarray(values, dtype=float)
+    out = np.full(values.shape[:-1] + index.shape, np.nan)
+    present = index >= 0
+    out[..., present] = values[..., index[present]]
+    return out
+
+
+def _load_row(
+    rows: LinearLoads, i: int, x0: NDArray[np.float64]
+) -> Callable[[OperatingPoint], OutputRow]:
+    def row(point: OperatingPoint) -> OutputRow:
+        # The rows are derivatives about one trim: another operating point needs new ones.
+        if point.x0.shape != x0.shape or not np.allclose(point.x0, x0, rtol=1e-12, atol=1e-12):
+            raise ValueError("station-load rows are about another trimmed state")
+        return OutputRow(c=rows.C[i], d=rows.D[i], f=rows.F[i], f_lateral=rows.F_lateral[i])
+
+    return row
+
+
+def station_load_outputs(
+    model: FlightModel,
+    trim: TrimResult,
+    linear: LinearModel,
+    stations: Sequence[MonitoringStation],
+) -> StationLoadOutputs:
+    """Output records of the loads at monitoring stations, with their 1-g values.
+
+    Only the given stations enter the summation matrices and the complex-step rows, so
+    their cost grows with the stations asked for, not with the model's
+    (benchmarks/bench_loads.py).
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model.
+    trim : TrimResult
+        The trimmed state (its density and its 1-g loads).
+    linear : LinearModel
+        Its linearization (the rows are derivatives about ``linear.x0``).
+    stations : sequence of MonitoringStation
+        Where (``name``, ``component``, ``station_m``); names must be distinct.
+
+    Returns
+    -------
+    StationLoadOutputs
+        Outputs ``load/<station>/<load>`` (N, N m) and the trim loads beside them.
+
+    Raises
+    ------
+    ValueError
+        Repeated station names, an unknown component or a station outside its beam.
+    """
+    stations = tuple(stations)
+    names = [s.name for s in stations]
+    if len(set(names)) != len(names):
+        raise ValueError(f"monitoring stations: repeated names in {names}")
+    if not stations:
+        raise ValueError("monitoring stations: none given")
+    wanted: dict[str, list[float]] = {}
+    for s in stations:
+        wanted.setdefault(s.component, []).append(float(s.station_m))
+    per_component = {c: np.unique(r) for c, r in wanted.items()}
+    full = build_load_model(model, per_component)
+    # Only the stations' components: the rows cost one SFM of these per complex step.
+    loads = LoadModel(model=full.model, cuts={c: full.cuts[c] for c in per_component})
+    rows = linear_loads(loads, linear, trim.density)
+    where = {(c, name, float(r)): i for i, (c, name, r) in
+             enumerate(zip(rows.component, rows.load, rows.station, strict=True))}  # fmt: skip
+    one_g_sfm = np.concatenate([v.values.T.ravel() for v in trim_loads(loads, trim).values()])
+    x0 = np.asarray(linear.x0, dtype=float)
+    outputs: list[Output] = []
+    index = np.full((len(stations), len(STATION_LOADS)), -1)
+    sfm_index = np.full_like(index, -1)
+    for k, s in enumerate(stations):
+        for j, name in enumerate(STATION_LOADS):
+            i = where.get((s.component, name, float(s.station_m)))
+            if i is None:
+                continue
+            index[k, j], sfm_index[k, j] = len(outputs), i
+            description = (f"{_LOAD_MEANING[name]}, at {s.component} station {s.station_m:g} m, "
+                           "about the trim (docs/loads.md)")  # fmt: skip
+            outputs.append(Output(f"load/{s.name}/{name}", LOAD_UNITS[name], description,
+                                  _load_row(rows, i, x0)))  # fmt: skip
+    return StationLoadOutputs(stations=stations, loads=loads, rows=rows, outputs=tuple(outputs),
+                              index=index, sfm_index=sfm_index,
+                              one_g=_arrange(one_g_sfm, sfm_index))  # fmt: skip
+
+
 @dataclass(frozen=True)
 class OutputMatrix:
     """Linear outputs y = C δx + D δu + F w + F_lateral w_lateral with names and units.
@@ -302,7 +467,10 @@ def output_matrix(
 
 
 def response_outputs(
-    model: FlightModel, linear: LinearModel, gain: NDArray[np.float64] | None = None
+    model: FlightModel,
+    linear: LinearModel,
+    gain: NDArray[np.float64] | None = None,
+    extra: tuple[Output, ...] = (),
 ) -> OutputMatrix:
     """The outputs of a response with δu = −G δx: C of the loop, the control part closed.
 
@@ -315,6 +483,8 @@ def response_outputs(
     gain : ndarray, shape (4, 12 + 2n), optional
         Feedback gain G; with it C ← C − D G and the controls are outputs; without, the
         controls (zero in open loop) are left out.
+    extra : tuple of Output, optional
+        Outputs appended after the registry's, e.g. `StationLoadOutputs.outputs`.
 
     Returns
     -------
@@ -324,6 +494,7 @@ def response_outputs(
     registry = output_registry(model)
     if gain is None:
         registry = tuple(o for o in registry if not o.control)
+    registry = registry + tuple(extra)
     full = output_matrix(model, linear.x0, registry)
     if gain is None:
         return full
@@ -362,6 +533,7 @@ def output_histories(
     gust: NDArray[np.float64] | None = None,
     gust_lateral: NDArray[np.float64] | None = None,
     exact: bool = False,
+    extra: tuple[Output, ...] = (),
 ) -> OutputHistories:
     """The registry's outputs along a solution: y = C δx + D δu + F w at every sample.
 
@@ -381,13 +553,15 @@ def output_histories(
         Evaluate outputs that have an `Output.exact` (the velocities V = M(q)⁻¹p − V₀)
         without linearization at every sample, as a nonlinear solution needs; default
         the first-order part, consistent with a linear solution.
+    extra : tuple of Output, optional
+        Outputs appended after the registry's (`StationLoadOutputs.outputs`).
 
     Returns
     -------
     OutputHistories
-        Values (k, m) of every output of `output_registry(model)`.
+        Values (k, m) of every output of `output_registry(model)`, then of `extra`.
     """
-    registry = output_registry(model)
+    registry = output_registry(model) + tuple(extra)
     matrix = output_matrix(model, x0, registry)
     values = perturbation @ matrix.C.T + controls @ matrix.D.T
     for inputs, F in ((gust, matrix.F), (gust_lateral, matrix.F_lateral)):

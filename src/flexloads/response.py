@@ -13,7 +13,8 @@ The step of the pipeline after linearization: one case in, one labelled Dataset 
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 import xarray as xr
@@ -24,12 +25,22 @@ from flexloads.dynamics.gust_inputs import strip_delays_along_path, strip_gust_i
 from flexloads.dynamics.linearize import LinearModel
 from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import VON_KARMAN_SCALE, OneMinusCosineGust
+from flexloads.loads.linear import summation_history
 from flexloads.model.schema import Aircraft
-from flexloads.outputs import output_histories, response_outputs
-from flexloads.results import gust_response_dataset, output_variables
+from flexloads.outputs import (
+    STATION_LOADS,
+    StationLoadOutputs,
+    output_histories,
+    response_outputs,
+    station_load_outputs,
+)
+from flexloads.results import gust_response_dataset, output_variables, station_coordinates
 from flexloads.simulate import simulate_linear, simulate_nonlinear, simulate_two_step
 from flexloads.spectral import turbulence_response
 from flexloads.stability.roots import root_scale, undamped_roots, unstable_roots
+
+if TYPE_CHECKING:
+    from flexloads.loads.stations import MonitoringStation
 
 Method = Literal["direct", "paper", "nonlinear"]
 
@@ -54,6 +65,7 @@ def fly_gust(
     method: Method = "direct",
     gain: NDArray[np.float64] | None = None,
     attrs: dict[str, Any] | None = None,
+    stations: Sequence[MonitoringStation] | None = None,
 ) -> xr.Dataset:
     """First-order response of the trimmed aircraft to a discrete gust.
 
@@ -78,13 +90,20 @@ def fly_gust(
         default open loop.
     attrs : dict, optional
         Case description stored with the result.
+    stations : sequence of MonitoringStation, optional
+        Monitoring stations (`flexloads.loads.stations`) whose loads the result carries.
 
     Returns
     -------
     xarray.Dataset
         `flexloads.results.gust_response_dataset`'s variables, of the total response; with
         ``method="paper"`` also ``<name>_zero_order`` and ``<name>_first_order`` for pitch,
-        roll, their rates, the plunge velocity and the tip deflections and twists.
+        roll, their rates, the plunge velocity and the tip deflections and twists. With
+        `stations`: ``load_1g`` (station, load), ``load_incremental`` and ``load_total``
+        = 1-g + incremental (time, station, load), in N or N m (the ``units`` coordinate
+        along ``load``; NaN for a load the component does not have). The increments are
+        the linear output rows y = C δx + D δu + F w for ``direct`` and ``paper``, and
+        SFM on the nonlinear history itself, minus the 1-g loads, for ``nonlinear``.
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
@@ -118,10 +137,25 @@ def fly_gust(
     case.update(attrs or {})
     n = model.n_elastic
     names = model.structure.coordinate_names[6:]
+    monitored = None if stations is None else station_load_outputs(model, trim, linear, stations)
+    # Nonlinear: the loads come from SFM on the solution, not from the linear rows.
+    extra = () if monitored is None or method == "nonlinear" else monitored.outputs
     outputs = output_histories(model, linear.x0, perturbation, controls, vertical, sideways,
-                               exact=method == "nonlinear")  # fmt: skip
+                               exact=method == "nonlinear", extra=extra)  # fmt: skip
     dataset = gust_response_dataset(times, outputs, perturbation[:, 6 : 6 + n], names, w[:, 0],
                                     case)  # fmt: skip
+    if monitored is not None:
+        if method == "nonlinear":
+            full_controls = linear.u0 + controls
+            exact = summation_history(monitored.loads, times, solution.states, full_controls,
+                                      trim.density, gust)  # fmt: skip
+            incremental = monitored.arrange(exact, monitored.sfm_index) - monitored.one_g
+        else:
+            increments = outputs.values[:, len(outputs.names) - len(extra) :]
+            incremental = monitored.arrange(increments, monitored.index)
+        dataset = dataset.assign_coords(
+            station_coordinates(monitored.stations, STATION_LOADS, monitored.units)
+        ).assign(_gust_load_variables(monitored, incremental, method))
     if method == "paper":
         # The two orders apart, as the paper plots them: the zero-order rigid plunge and pitch
         # rates (Figs. 8-9), the first-order angles (Fig. 10) and tip motions (Figs. 12-14).
@@ -138,6 +172,24 @@ def fly_gust(
                 labelled = variable_attrs | {"order": order.replace("_", " ")}
                 dataset[f"{name}_{order}"] = (dims, data, labelled)
     return dataset
+
+
+def _gust_load_variables(
+    monitored: StationLoadOutputs, incremental: NDArray[np.float64], method: str
+) -> dict[str, tuple]:
+    # load_1g, load_incremental and load_total of a gust Dataset.
+    units = "N or N m, by load (the units coordinate)"
+    source = ("SFM on the nonlinear history, minus load_1g" if method == "nonlinear"
+              else "linear output rows C dx + D du + F w")  # fmt: skip
+    source = f"increment about the trim: {source}"
+    return {
+        "load_1g": (("station", "load"), monitored.one_g,
+                    {"units": units, "description": "trim loads by SFM (docs/loads.md)"}),
+        "load_incremental": (("time", "station", "load"), incremental,
+                             {"units": units, "description": source}),
+        "load_total": (("time", "station", "load"), monitored.one_g + incremental,
+                       {"units": units, "description": "load_1g + load_incremental"}),
+    }  # fmt: skip
 
 
 def peak_responses(dataset: xr.Dataset) -> dict[str, Any]:
@@ -221,6 +273,7 @@ def turbulence_dataset(
     omega: NDArray[np.float64] | None = None,
     scale: float = VON_KARMAN_SCALE,
     attrs: dict[str, Any] | None = None,
+    stations: Sequence[MonitoringStation] | None = None,
 ) -> xr.Dataset:
     """Continuous-turbulence response of every named output (CS-25.341(b)).
 
@@ -248,6 +301,8 @@ def turbulence_dataset(
         Scale of turbulence L (m), 762 m in CS-25.
     attrs : dict, optional
         Case description stored with the result.
+    stations : sequence of MonitoringStation, optional
+        Monitoring stations (`flexloads.loads.stations`) whose loads the result carries.
 
     Raises
     ------
@@ -262,13 +317,20 @@ def turbulence_dataset(
     xarray.Dataset
         ``psd`` (output, omega) per unit σ_w², ``A_bar`` (output per m/s), ``N0`` (Hz) and
         ``design_increment`` = U_σ·Ā (output units), with an ``units`` coordinate on the
-        outputs.
+        outputs. With `stations`, over (station, load) (coordinate ``load_units``: N or
+        N m; NaN for a load the component does not have): ``load_1g``, ``load_psd``
+        (omega, station, load), ``load_A_bar`` (per m/s), ``load_N0`` (Hz),
+        ``load_design_increment`` = U_σ·Ā and ``load_design`` (bound, station, load) =
+        load_1g ± U_σ·Ā, ``bound`` = ("upper", "lower").
     """
     if not (np.isfinite(intensity) and intensity > 0):
         raise ValueError(f"turbulence intensity must be positive, got {intensity}")
     if direction not in ("vertical", "lateral"):
         raise ValueError(f"direction must be vertical or lateral, got {direction!r}")
-    outputs = response_outputs(model, linear, gain)
+    monitored = None if stations is None else station_load_outputs(model, trim, linear, stations)
+    extra = () if monitored is None else monitored.outputs
+    outputs = response_outputs(model, linear, gain, extra=extra)
+    named = len(outputs.names) - len(extra)  # the registry's; then the station loads
     closed = linear.A if gain is None else linear.A - linear.B @ gain
     roots = np.linalg.eigvals(closed).astype(np.complex128)  # real roots give a real array
     # Neutral roots (position, heading: |λ| ≈ 0, as in the stability sweeps) do not enter
@@ -293,20 +355,24 @@ def turbulence_dataset(
             "intensity_m_s": float(intensity), "scale_m": float(scale),
             "airspeed_m_s": airspeed}  # fmt: skip
     case.update(attrs or {})
-    coords = {"output": ("output", list(outputs.names)),
-              "units": ("output", list(outputs.units)),
+    coords = {"output": ("output", list(outputs.names[:named])),
+              "units": ("output", list(outputs.units[:named])),
               "omega": ("omega", result.omega, {"units": "rad/s"})}  # fmt: skip
     data = {
         "psd": (
             ("omega", "output"),
-            result.psd,
+            result.psd[:, :named],
             {"units": "the output's squared per rad/s, per (m/s)² of sigma_w²"},
         ),
-        "A_bar": (("output",), result.A_bar, {"units": "the output's (units coordinate) per m/s"}),
-        "N0": (("output",), result.N0, {"units": "Hz"}),
+        "A_bar": (
+            ("output",),
+            result.A_bar[:named],
+            {"units": "the output's (units coordinate) per m/s"},
+        ),
+        "N0": (("output",), result.N0[:named], {"units": "Hz"}),
         "N0_tail_share": (
             ("output",),
-            result.N0_tail_share,
+            result.N0_tail_share[:named],
             {
                 "units": "1",
                 "meaning": "share of the integral of omega^2 PSD in "
@@ -315,8 +381,38 @@ def turbulence_dataset(
         ),
         "design_increment": (
             ("output",),
-            intensity * result.A_bar,
+            intensity * result.A_bar[:named],
             {"units": "the output's (units coordinate)"},
         ),
     }
+    if monitored is not None:
+        coords |= station_coordinates(monitored.stations, STATION_LOADS, monitored.units,
+                                      units_name="load_units")  # fmt: skip
+        coords["bound"] = ("bound", ["upper", "lower"])
+        data |= _turbulence_load_variables(monitored, result, named, intensity)
     return xr.Dataset(data, coords=coords, attrs=case)
+
+
+def _turbulence_load_variables(
+    monitored: StationLoadOutputs, result: Any, named: int, intensity: float
+) -> dict[str, tuple]:
+    # The station loads' spectra and CS-25.341(b) design loads P = P_1g ± U_σ Ā.
+    def arranged(values: NDArray[np.float64]) -> NDArray[np.float64]:
+        return monitored.arrange(values[..., named:], monitored.index)
+
+    units = "N or N m, by load (the load_units coordinate)"
+    increment = intensity * arranged(result.A_bar)
+    design = np.stack([monitored.one_g + increment, monitored.one_g - increment])
+    return {
+        "load_1g": (("station", "load"), monitored.one_g,
+                    {"units": units, "description": "trim loads by SFM (docs/loads.md)"}),
+        "load_psd": (("omega", "station", "load"), arranged(result.psd),
+                     {"units": "the load's squared per rad/s, per (m/s)² of sigma_w²"}),
+        "load_A_bar": (("station", "load"), arranged(result.A_bar),
+                       {"units": "the load's (load_units coordinate) per m/s"}),
+        "load_N0": (("station", "load"), arranged(result.N0), {"units": "Hz"}),
+        "load_design_increment": (("station", "load"), increment,
+                                  {"units": units, "description": "U_sigma A_bar"}),
+        "load_design": (("bound", "station", "load"), design,
+                        {"units": units, "description": "load_1g ± U_sigma A_bar (CS-25.341(b))"}),
+    }  # fmt: skip

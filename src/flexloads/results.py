@@ -14,7 +14,12 @@ from flexloads.files import atomic_destination, write_npz
 from flexloads.outputs import CONTROL_NAMES, OutputHistories, state_names
 
 __all__ = ["gust_response_dataset", "linear_model_dataset", "output_variables",
-           "save_linear_model", "stability_dataset", "state_names", "write_netcdf"]  # fmt: skip
+           "save_linear_model", "stability_dataset", "state_names", "station_coordinates",
+           "write_netcdf"]  # fmt: skip
+
+# Outputs named load/<station>/<load> are station loads: they are laid out over (station,
+# load) by `station_coordinates` and the response's own variables, not here.
+LOAD_PREFIX = "load/"
 
 
 def output_variables(
@@ -24,7 +29,9 @@ def output_variables(
 
     An output named ``quantity/component`` (`flexloads.outputs.Output`) becomes one member
     of the variable ``quantity`` over (component, time); any other output is a variable
-    over (time,). Each carries its ``units`` and ``description``.
+    over (time,). Each carries its ``units`` and ``description``. Station loads
+    (``load/<station>/<load>``) are left out: `flexloads.response` lays them out over
+    (station, load) with their 1-g values.
 
     Parameters
     ----------
@@ -43,6 +50,8 @@ def output_variables(
     components: list[str] = []
     for i, name in enumerate(outputs.names):
         attrs = {"units": outputs.units[i], "description": outputs.descriptions[i]}
+        if name.startswith(LOAD_PREFIX):
+            continue
         if "/" in name:
             quantity, component = name.split("/", 1)
             grouped.setdefault(quantity, []).append(i)
@@ -101,6 +110,39 @@ def gust_response_dataset(
         "coordinate": ("coordinate", list(coordinate_names)),
     }
     return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def station_coordinates(
+    stations: tuple, load_names: tuple[str, ...], units: tuple[str, ...], units_name: str = "units"
+) -> dict[str, tuple]:
+    """Coordinates of station loads: ``station`` with its component and place, ``load``.
+
+    Parameters
+    ----------
+    stations : tuple of MonitoringStation
+        The stations (``name``, ``component``, ``station_m``).
+    load_names : tuple of str
+        The loads (`flexloads.outputs.STATION_LOADS`).
+    units : tuple of str
+        Unit of each load (N, N m).
+    units_name : str, optional
+        Name of the units coordinate along ``load`` (a turbulence Dataset has ``units``
+        along ``output`` already, so it uses ``load_units``).
+
+    Returns
+    -------
+    dict
+        ``station`` (names), ``station_component``, ``station_m`` (m) along ``station``;
+        ``load`` and its units along ``load``; as `xarray.Dataset` takes them.
+    """
+    return {
+        "station": ("station", [s.name for s in stations]),
+        "station_component": ("station", [s.component for s in stations]),
+        "station_m": ("station", np.array([float(s.station_m) for s in stations]),
+                      {"units": "m", "meaning": "along the component's r.a from its root"}),
+        "load": ("load", list(load_names)),
+        units_name: ("load", list(units)),
+    }  # fmt: skip
 
 
 def write_netcdf(dataset: xr.Dataset, path: str | Path) -> Path:

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from flexloads.derivatives import complex_step_jacobian
-from flexloads.dynamics.eom import rhs
+from flexloads.dynamics.eom import WindField, rhs
 from flexloads.dynamics.linearize import LinearModel, strip_wind
 from flexloads.loads.summation import LOAD_UNITS, LoadModel, load_names, summation_loads
 
@@ -113,4 +113,46 @@ def linear_loads(loads: LoadModel, linear: LinearModel, density: float) -> Linea
     )
 
 
-__all__ = ["LinearLoads", "linear_loads"]
+def summation_history(
+    loads: LoadModel,
+    times: NDArray[np.float64],
+    states: NDArray[np.float64],
+    controls: NDArray[np.float64],
+    density: float,
+    wind: WindField | None = None,
+) -> NDArray[np.float64]:
+    """SFM along a solution of the equations of motion, in the order of `linear_loads`' rows.
+
+    The exact (not linearized) loads of a nonlinear history: at each sample ẋ comes from
+    `flexloads.dynamics.eom.rhs` at that state, controls and wind, so the d'Alembert
+    forces are those the integrator followed.
+
+    Parameters
+    ----------
+    loads : LoadModel
+        Summation matrices.
+    times : ndarray, shape (k,)
+        Sample times (s), passed to `wind`.
+    states : ndarray, shape (k, 12 + 2n)
+        Full states x (not perturbations) at the samples.
+    controls : ndarray, shape (k, 4)
+        Full controls u at the samples (rad; throttle 1).
+    density : float
+        Air density (kg/m³).
+    wind : callable, optional
+        The wind field the solution flew through.
+
+    Returns
+    -------
+    ndarray, shape (k, rows)
+        Loads (N, N·m), rows ordered as `LinearLoads` (component, load, station).
+    """
+    out = []
+    for t, x, u in zip(times, states, controls, strict=True):
+        xdot = rhs(loads.model, float(t), x, u, density, wind)
+        got = summation_loads(loads, x, xdot, u, density, float(t), wind)
+        out.append(np.concatenate([got[name].values.T.ravel() for name in loads.cuts]))
+    return np.array(out).reshape(len(times), -1)
+
+
+__all__ = ["LinearLoads", "linear_loads", "summation_history"]
