@@ -72,22 +72,7 @@ def register(sub: Any) -> None:
         "histories to FOLDER/gust_response.nc.",
     )
     add_model_argument(gust)
-    gust.add_argument("--amplitude", type=GUST_AMPLITUDE, default=5.0, metavar="U",
-                      help=f"peak gust velocity, m/s TAS, in {GUST_AMPLITUDE.text}, negative "
-                      "down (or to port) (default 5)")  # fmt: skip
-    size = gust.add_mutually_exclusive_group()
-    size.add_argument("--gradient", type=GUST_GRADIENT, metavar="H",
-                      help=f"gust gradient H (half its length), in {GUST_GRADIENT.text}; "
-                      f"with --cs25 in [{CS25_LOW:g}, {CS25_HIGH:g}] m")  # fmt: skip
-    size.add_argument("--duration", type=GUST_DURATION, default=4.0, metavar="T",
-                      help=f"time to cross the gust, in {GUST_DURATION.text} "
-                      "(default 4)")  # fmt: skip
-    gust.add_argument("--cs25", action="store_true",
-                      help="CS-25.341(a)'s design gust velocity U_ds for --gradient")  # fmt: skip
-    gust.add_argument("--lateral", action="store_true", help="a lateral gust (on the fin)")
-    gust.add_argument("--fg", type=FLIGHT_PROFILE_FACTOR, metavar="F_G",
-                      help=f"flight-profile alleviation factor F_g with --cs25, in "
-                      f"{FLIGHT_PROFILE_FACTOR.text} (default 1)")  # fmt: skip
+    add_gust_arguments(gust)
     _add_case_arguments(gust)
     gust.add_argument(
         "--method",
@@ -96,12 +81,7 @@ def register(sub: Any) -> None:
         help="linear coupled system (direct, the default), the paper's zero/first-order "
         "procedure, or the nonlinear equations",
     )
-    gust.add_argument("--time", type=SIMULATED_TIME, default=8.0, metavar="S",
-                      help=f"time simulated, in {SIMULATED_TIME.text} (default 8)")  # fmt: skip
-    gust.add_argument("--dt", type=TIME_STEP, default=0.005, metavar="S",
-                      help=f"time step, in {TIME_STEP.text}, below --time (default 0.005); "
-                      "a run whose time histories would fill more than half the available "
-                      "memory is refused")  # fmt: skip
+    add_time_arguments(gust)
     gust.add_argument("--json", action="store_true", help="print one JSON document")
     gust.add_argument(
         "--out",
@@ -132,6 +112,49 @@ def register(sub: Any) -> None:
                             help="write FOLDER/turbulence_response.nc (the folder is made if "
                             "missing)")  # fmt: skip
     turbulence.set_defaults(run=_run_turbulence, check=_check_turbulence)
+
+
+def add_gust_arguments(parser: argparse.ArgumentParser) -> None:
+    """The gust's options: ``--amplitude``, ``--gradient`` or ``--duration``, ``--cs25``,
+    ``--lateral`` and ``--fg`` (read by `_gust_of`).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        A sub-command's parser (``gust``, ``loads``).
+    """
+    parser.add_argument("--amplitude", type=GUST_AMPLITUDE, default=5.0, metavar="U",
+                        help=f"peak gust velocity, m/s TAS, in {GUST_AMPLITUDE.text}, negative "
+                        "down (or to port) (default 5)")  # fmt: skip
+    size = parser.add_mutually_exclusive_group()
+    size.add_argument("--gradient", type=GUST_GRADIENT, metavar="H",
+                      help=f"gust gradient H (half its length), in {GUST_GRADIENT.text}; "
+                      f"with --cs25 in [{CS25_LOW:g}, {CS25_HIGH:g}] m")  # fmt: skip
+    size.add_argument("--duration", type=GUST_DURATION, default=4.0, metavar="T",
+                      help=f"time to cross the gust, in {GUST_DURATION.text} "
+                      "(default 4)")  # fmt: skip
+    parser.add_argument("--cs25", action="store_true",
+                        help="CS-25.341(a)'s design gust velocity U_ds for --gradient")  # fmt: skip
+    parser.add_argument("--lateral", action="store_true", help="a lateral gust (on the fin)")
+    parser.add_argument("--fg", type=FLIGHT_PROFILE_FACTOR, metavar="F_G",
+                        help=f"flight-profile alleviation factor F_g with --cs25, in "
+                        f"{FLIGHT_PROFILE_FACTOR.text} (default 1)")  # fmt: skip
+
+
+def add_time_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--time`` and ``--dt`` of a time-domain response (checked by `_check_gust`).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        A sub-command's parser (``gust``, ``loads``).
+    """
+    parser.add_argument("--time", type=SIMULATED_TIME, default=8.0, metavar="S",
+                        help=f"time simulated, in {SIMULATED_TIME.text} (default 8)")  # fmt: skip
+    parser.add_argument("--dt", type=TIME_STEP, default=0.005, metavar="S",
+                        help=f"time step, in {TIME_STEP.text}, below --time (default 0.005); "
+                        "a run whose time histories would fill more than half the available "
+                        "memory is refused")  # fmt: skip
 
 
 def _check_gust(args: argparse.Namespace) -> None:
