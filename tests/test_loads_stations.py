@@ -136,6 +136,7 @@ def test_model_file_station_is_refused_by_name_of_its_key():
             "must not contain '@'",
         ),
         "slash": ({"name": "a/b", "component": "wing", "station": 0.0}, "must not contain '/'"),
+        "colon": ({"name": "a:1", "component": "wing", "station": 0.0}, "must not contain ':'"),
         "unknown key": (
             {"name": "s", "component": "wing", "station": 1.0, "station_m": 1.0},
             "monitoring_stations[s].station_m: unknown key",

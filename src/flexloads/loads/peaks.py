@@ -160,7 +160,8 @@ def peak_loads(dataset: xr.Dataset) -> xr.Dataset:
         if name in dataset.coords:
             coords[name] = ("station", dataset[name].values, dict(dataset[name].attrs))
     # One unit per load, not per variable: a coordinate along the load names it.
-    by_load = {"units_coordinate": "load_units"}
+    by_load = {"units": "N or N m, by load (the load_units coordinate)",
+               "units_coordinate": "load_units"}  # fmt: skip
     out = xr.Dataset(
         {
             "peak_total": (dims, peaks.total, {**by_load, "long_name": "total load"}),
@@ -175,6 +176,7 @@ def peak_loads(dataset: xr.Dataset) -> xr.Dataset:
                 (*dims, "correlated_load"),
                 peaks.correlated,
                 {
+                    "units": "N or N m, by correlated load (the correlated_load_units coordinate)",
                     "units_coordinate": "correlated_load_units",
                     "long_name": "total of each load when one peaks",
                 },

@@ -586,8 +586,9 @@ class MonitoringStationEntry(_Frozen):
     name: str = Field(
         min_length=1,
         description="Unique name of the station, used on the command line (--station NAME) "
-        "and in results; no '/' (it separates the parts of an output's name), no '@' "
-        "(reserved for the default stations, COMPONENT@root and COMPONENT@0.25).",
+        "and in results; no '/' (it separates the parts of an output's name), no ':' "
+        "(--station COMPONENT:STATION_M) and no '@' (reserved for the default stations, "
+        "COMPONENT@root and COMPONENT@0.25).",
     )
     component: str = Field(min_length=1, description="Component whose r.a carries it.")
     station: float = Field(
@@ -598,7 +599,7 @@ class MonitoringStationEntry(_Frozen):
 
     @model_validator(mode="after")
     def _check_name(self) -> MonitoringStationEntry:
-        for character in "/@":
+        for character in "/:@":
             if character in self.name:
                 raise ValueError(f"name: {self.name!r} must not contain {character!r}")
         if not self.name.strip() or not self.name.isprintable():
