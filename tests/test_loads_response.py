@@ -161,3 +161,20 @@ def test_station_load_outputs_are_rows_of_their_stations_only(monitored, twinjet
     assert all(signal_name(n).startswith("load_") for n in names)
     with pytest.raises(ValueError, match="repeated"):
         station_load_outputs(monitored.loads.model, None, twinjet_linear, STATIONS[:1] * 2)
+
+
+def test_python_control_export_carries_the_station_loads(twinjet_model, twinjet_linear, monitored):
+    pytest.importorskip("control")
+    from flexloads.export import to_statespace
+
+    system = to_statespace(twinjet_model, twinjet_linear, extra=monitored.outputs)
+    name = signal_name("load/wing_root/bending")
+    assert name == "load_wing_root_bending" and name in system.output_labels
+    k = system.output_labels.index(name)
+    elevator = system.input_labels.index("elevator")
+    assert system.D[k, elevator] == monitored.rows.D[monitored.sfm_index[0, 1], 0]
+    np.testing.assert_array_equal(system.C[k], monitored.rows.C[monitored.sfm_index[0, 1]])
+    assert (
+        system.D[k, system.input_labels.index("w_0")]
+        == monitored.rows.F[monitored.sfm_index[0, 1], 0]
+    )

@@ -17,6 +17,7 @@ from flexloads.dynamics.linearize import LinearModel
 from flexloads.dynamics.reduction import ReducedLinearModel
 from flexloads.outputs import (
     CONTROL_NAMES,
+    Output,
     output_matrix,
     output_registry,
     signal_names,
@@ -25,7 +26,10 @@ from flexloads.outputs import (
 
 
 def statespace_names(
-    model: FlightModel, reduced: ReducedLinearModel | None = None, gust_columns: bool = True
+    model: FlightModel,
+    reduced: ReducedLinearModel | None = None,
+    gust_columns: bool = True,
+    extra: tuple[Output, ...] = (),
 ) -> dict[str, list[str]]:
     """The python-control names of the states, inputs and outputs of `to_statespace`.
 
@@ -37,6 +41,9 @@ def statespace_names(
         The reduced model whose states are named; default the full-order model's.
     gust_columns : bool, optional
         Whether the per-strip gust inputs follow the controls.
+    extra : tuple of Output, optional
+        Outputs after the registry's (`flexloads.outputs.StationLoadOutputs.outputs`:
+        ``load/wing_root/bending`` as ``load_wing_root_bending``).
 
     Returns
     -------
@@ -55,7 +62,7 @@ def statespace_names(
     if gust_columns:
         strips = range(len(model.strips.position))
         inputs += [f"w_{k}" for k in strips] + [f"w_lateral_{k}" for k in strips]
-    outputs = [output.name for output in output_registry(model)]
+    outputs = [output.name for output in output_registry(model) + tuple(extra)]
     return {"states": signal_names(state_names(coordinates)), "inputs": signal_names(inputs),
             "outputs": signal_names(outputs)}  # fmt: skip
 
@@ -65,6 +72,7 @@ def to_statespace(
     linear: LinearModel,
     reduced: ReducedLinearModel | None = None,
     gust_columns: bool = True,
+    extra: tuple[Output, ...] = (),
 ) -> Any:
     """The linear model as a python-control ``StateSpace`` with named signals.
 
@@ -80,6 +88,9 @@ def to_statespace(
     gust_columns : bool, optional
         Append the per-strip gust inputs (upward, then lateral; per m/s) after the four
         controls (rad; throttle 1).
+    extra : tuple of Output, optional
+        Outputs after the registry's, e.g. the station loads of
+        `flexloads.outputs.station_load_outputs` (N, N m; rows about the same trim).
 
     Returns
     -------
@@ -90,13 +101,13 @@ def to_statespace(
     """
     import control  # optional: only this export needs it
 
-    full = output_matrix(model, linear.x0)
+    full = output_matrix(model, linear.x0, output_registry(model) + tuple(extra))
     system = linear if reduced is None else reduced
     C = full.C if reduced is None else full.C @ reduced.expand
     inputs, D = system.B, full.D
     if gust_columns:
         inputs = np.hstack([system.B, system.E, system.E_lateral])
         D = np.hstack([full.D, full.F, full.F_lateral])
-    names = statespace_names(model, reduced, gust_columns)
+    names = statespace_names(model, reduced, gust_columns, extra)
     return control.ss(system.A, inputs, C, D, states=names["states"], inputs=names["inputs"],
                       outputs=names["outputs"])  # fmt: skip
