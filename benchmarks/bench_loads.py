@@ -7,7 +7,13 @@ Run: ``python benchmarks/bench_loads.py``. Prints wall times (best of five):
   right-hand side of the equations of motion it needs anyway for ẋ;
 - MDM for one state;
 
-and the per-station cost. Also prints the trim root loads by SFM and MDM.
+and the per-station cost. Also prints the trim root loads by SFM and MDM. Then, with the
+default monitoring stations (`flexloads.loads.stations.default_stations`), in the same run:
+
+- the station-load output rows (`flexloads.outputs.station_load_outputs`), per station;
+- SFM recovery on a history at those stations only, per time step;
+- a 0.5 s gust response (direct and nonlinear) with and without the station loads, and
+  their ratio.
 """
 
 from __future__ import annotations
@@ -17,9 +23,16 @@ import time
 import numpy as np
 
 from flexloads.dynamics.eom import build_flight_model, rhs
+from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
+from flexloads.gust import OneMinusCosineGust, front_ahead_of
 from flexloads.loads import build_load_model, displacement_loads, summation_loads, trim_loads
+from flexloads.loads.linear import summation_history
+from flexloads.loads.stations import default_stations
 from flexloads.model import load_model
+from flexloads.outputs import station_load_outputs
+from flexloads.response import fly_gust
+from flexloads.threads import limit_blas_threads
 
 
 def _best_of(fn, repeat=5):
@@ -54,7 +67,38 @@ def main() -> None:
         cells = [f"{key} {v[key][0]:11.1f} | {m[key][0]:11.1f}" for key in
                  ("shear", "bending", "torsion_ea")]  # fmt: skip
         print(f"  {name:14s} " + "   ".join(cells))
+    _response_costs(model, result)
+
+
+def _response_costs(model, result) -> None:
+    # Station loads in a response: their rows once, recovery per step, and a whole case.
+    linear = linearize(model, result)
+    stations = default_stations(model.aircraft)
+    t_rows, monitored = _best_of(lambda: station_load_outputs(model, result, linear, stations),
+                                 repeat=2)  # fmt: skip
+    count = len(monitored.rows.y0)
+    print(f"station-load rows, {len(stations)} default stations ({count} SFM rows on "
+          f"{len(monitored.loads.cuts)} components): {t_rows:.3f} s, "
+          f"{t_rows / len(stations) * 1e3:.1f} ms per station")  # fmt: skip
+    gust = OneMinusCosineGust(2.0, 20.0, front=front_ahead_of(model.strips.position[:, 0]))
+    times = np.arange(0.0, 0.5, 0.01)
+    x = np.tile(linear.x0, (len(times), 1))
+    u = np.tile(linear.u0, (len(times), 1))
+    t_rec, _ = _best_of(lambda: summation_history(monitored.loads, times, x, u, result.density,
+                                                  gust), repeat=3)  # fmt: skip
+    print(f"SFM recovery at those stations   {t_rec / len(times) * 1e3:8.2f} ms per step "
+          f"(rhs included)")  # fmt: skip
+    for method, repeat in (("direct", 3), ("nonlinear", 1)):
+
+        def case(m=method, where=None):
+            return fly_gust(model, result, linear, gust, times, method=m, stations=where)
+
+        t_plain, _ = _best_of(case, repeat)
+        t_loads, _ = _best_of(lambda m=method: case(m, stations), repeat)
+        print(f"fly_gust {method:9s} 0.5 s: {t_plain:7.3f} s, with station loads "
+              f"{t_loads:7.3f} s, ratio {t_loads / t_plain:5.2f}")  # fmt: skip
 
 
 if __name__ == "__main__":
-    main()
+    with limit_blas_threads():
+        main()
