@@ -17,7 +17,7 @@ import sys
 from collections.abc import Sequence
 
 from flexloads import __version__, interrupts
-from flexloads.cli import flight_commands, response_commands, structure_commands
+from flexloads.cli import flight_commands, loads_commands, response_commands, structure_commands
 from flexloads.cli.common import DEFAULT_MODEL, EXIT_BAD_INPUT, CommandParser, check_options
 from flexloads.dynamics.trim import TrimError
 from flexloads.model import ModelError
@@ -43,7 +43,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"flexloads {__version__}")
     sub = parser.add_subparsers(dest="command", parser_class=CommandParser)
-    for group in (structure_commands, flight_commands, response_commands):
+    for group in (structure_commands, flight_commands, response_commands, loads_commands):
         group.register(sub)
     return parser
 
