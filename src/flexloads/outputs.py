@@ -29,7 +29,7 @@ from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from flexloads.dynamics.eom import FlightModel, velocities, velocity_jacobian
 from flexloads.dynamics.linearize import LinearModel
@@ -359,7 +359,7 @@ def station_load_outputs(
     wanted: dict[str, list[float]] = {}
     for s in stations:
         wanted.setdefault(s.component, []).append(float(s.station_m))
-    per_component = {c: np.unique(r) for c, r in wanted.items()}
+    per_component: dict[str, ArrayLike] = {c: np.unique(r) for c, r in wanted.items()}
     full = build_load_model(model, per_component)
     # Only the stations' components: the rows cost one SFM of these per complex step.
     loads = LoadModel(model=full.model, cuts={c: full.cuts[c] for c in per_component})
