@@ -103,6 +103,8 @@ def model_to_toml(aircraft: Aircraft, comment: str = "") -> str:
         TOML text.
     """
     data = aircraft.model_dump(mode="python", exclude_none=True)
+    if not data.get("monitoring_stations"):  # none: the key's default, left out
+        data.pop("monitoring_stations", None)
     for component in data["components"]:
         sections = component["sections"]
         for key, column in sections.items():
