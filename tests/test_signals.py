@@ -154,3 +154,21 @@ def test_netcdf_is_written_through_a_file_closed_on_return(tmp_path):
         gc.collect()
     with xr.open_dataset(tmp_path / "r.nc") as data:
         assert data.a.values.tolist() == [0.0, 1.0, 2.0, 3.0]
+
+
+def test_a_signal_inside_the_import_machinery_is_raised_after_it_not_dropped():
+    # A weakref callback of importlib's module locks runs like a finalizer: an exception
+    # raised there is printed as "Exception ignored" and dropped.
+    restore = interrupts.install()
+    try:
+        frame = sys._getframe()
+        code = compile("f()", "<frozen importlib._bootstrap>", "eval")
+        seen = []
+
+        def f():
+            seen.append(interrupts._in_finalizer(sys._getframe()))
+
+        eval(code, {"f": f})
+        assert seen == [True] and not interrupts._in_finalizer(frame)
+    finally:
+        restore()

@@ -24,6 +24,11 @@ SIGNALS = (signal.SIGINT, signal.SIGTERM)
 RETRY_S = 0.005  # s before a signal caught inside a finalizer is raised again
 # Frames whose exceptions Python prints and drops: finalizers.
 _UNSAFE = frozenset({"__del__", "finalize.__call__", "finalize._exitfunc"})
+# The import machinery: its module-lock weakref callback drops exceptions the same way
+# (seen as "Exception ignored in: <function _get_module_lock.<locals>.cb>").
+_UNSAFE_FILES = frozenset(
+    {"<frozen importlib._bootstrap>", "<frozen importlib._bootstrap_external>"}
+)
 
 _pending: int | None = None
 _deferring = 0  # depth of `deferred` blocks: the handler records instead of raising
@@ -64,6 +69,8 @@ def _in_finalizer(frame: FrameType | None) -> bool:
     while frame is not None:
         code = frame.f_code
         if code.co_name in _UNSAFE or code.co_qualname in _UNSAFE:
+            return True
+        if code.co_filename in _UNSAFE_FILES:
             return True
         frame = frame.f_back
     return False
