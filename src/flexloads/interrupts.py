@@ -76,6 +76,13 @@ def _in_finalizer(frame: FrameType | None) -> bool:
     return False
 
 
+def _cancel_retry() -> None:
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+    except ValueError:  # not the main thread
+        pass
+
+
 def _handler(signum: int, frame: FrameType | None) -> None:
     global _pending
     if signum != signal.SIGALRM:
@@ -87,6 +94,7 @@ def _handler(signum: int, frame: FrameType | None) -> None:
     if _in_finalizer(frame):  # raising here would be dropped: try again shortly
         signal.setitimer(signal.ITIMER_REAL, RETRY_S)
         return
+    _cancel_retry()
     raise Interrupted(_pending)
 
 
@@ -125,6 +133,7 @@ def check() -> None:
         For the recorded signal.
     """
     if _pending is not None:
+        _cancel_retry()  # a retry alarm left armed would kill the exiting process (SIGALRM)
         raise Interrupted(_pending)
 
 
