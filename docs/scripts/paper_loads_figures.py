@@ -1,0 +1,268 @@
+"""Our counterparts of the paper's Figs. 11-14: root loads and tip motions of the twin-jet
+through the paper's gust, the three e.a positions of Table 2, SFM against MDM and MAM.
+
+Run from the repository root: ``python docs/scripts/paper_loads_figures.py`` (about 50 s
+on one core). Writes docs/img/paper_loads_fig11.png (root shear increment of the right
+wing, right tail and aft fuselage by SFM, MDM and MAM, three cases) and
+docs/img/paper_loads_fig12_14.png (tip deflections and twists, root shear, bending and
+torsion of the right wing, aft fuselage and right tail), and prints the tables of
+docs/loads.md, "The paper's Figs. 11-14".
+
+Each case: trim at 250 m/s, 7620 m; the full-order linear model (32 shape functions);
+the paper's LQR (Q = 250 I, R = diag[1e5, 1e5, 1e5, 1e6]) and procedure (zero order
+rigid, then the first order under the LQR; ``fly_gust(method="paper")``). Two readings
+of the paper's "5 m/s over 4 s" gust: *literal*, the gust lasts 4 s (H = 500 m), 8 s
+flown; *short*, H = 30 m and the 4 s are the simulated time. Loads are increments about
+the 1-g trim, at the roots:
+
+- SFM: ``load_incremental`` of the gust Dataset (the linear output rows);
+- MDM (all): Eq. (26) on the response's elastic coordinates δq, every shape function;
+- MDM(18): δq projected on the paper's 18 lowest elastic aircraft shape functions,
+  ξ = Φ_rᵀ M(0) [0; δq] (what a model reduced to them would carry);
+- MAM(18): the same 18 plus the residual flexibility of the other 14 under the
+  incremental generalized forces δf(t) (aerodynamics, gravity, thrust, the gust; inertia
+  relief), evaluated on the response's own states.
+
+SFM's torsion is about the r.a; MDM's about the e.a. The SFM torsion shown beside MDM is
+moved to the e.a, T_e = T − y S (docs/loads.md, sign convention).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from flexloads.control.lqr import lqr_gain, paper_weights
+from flexloads.dynamics.eom import build_flight_model, generalized_forces, velocities
+from flexloads.dynamics.linearize import linearize
+from flexloads.dynamics.trim import TrimCondition, trim
+from flexloads.gust import OneMinusCosineGust, front_ahead_of
+from flexloads.loads import displacement_loads
+from flexloads.loads.acceleration import mode_acceleration
+from flexloads.loads.stations import resolve_stations
+from flexloads.model import load_model
+from flexloads.model.variants import with_elastic_axis_offset
+from flexloads.modes import solve_modes
+from flexloads.response import fly_gust
+from flexloads.simulate import simulate_two_step
+
+ROOT = Path(__file__).resolve().parents[2]
+CASES = {1: -0.030, 2: 0.0, 3: 0.030}  # Table 2, positive aft of the r.a
+COMPONENTS = ("right_wing", "aft_fuselage", "right_tail")
+LOADS = ("shear", "bending", "torsion")
+RETAINED = 18  # the paper's 18 ASF (24 DOF)
+DT = 0.005
+READINGS = {  # name: (gust gradient H in m, time flown in s)
+    "literal": (0.5 * 250.0 * 4.0, 8.0),
+    "short": (30.0, 4.0),
+}
+
+
+def mdm_matrices(structure, modes) -> dict:
+    """Root MDM loads as matrices on δq: every function, the 18 retained, MAM's residual.
+
+    Returns a dict of arrays of shape (components, 3 loads, n) or (…, 6 + n): ``all`` and
+    ``r18`` act on δq, ``res`` on δf (over V); loads shear, bending, torsion about the e.a.
+    """
+    n = structure.n_elastic
+    root = {c: [0.0] for c in COMPONENTS}
+
+    def on(q):
+        loads = displacement_loads(structure, q, root)
+        return np.array([loads[c].values[0, :3] for c in COMPONENTS])
+
+    C = np.stack([on(e) for e in np.eye(n)], axis=-1)  # MDM is linear in q
+    mam = mode_acceleration(structure, modes, RETAINED)
+    project = (mam.shapes @ mam.shapes.T @ structure.M0[:, 6:])[6:]  # δq -> Φ_r ξ
+    return {"all": C, "r18": C @ project, "res": C @ mam.residual[6:], "mam": mam}
+
+
+def generalized_force_history(model, result, linear, gust, times, two, G) -> np.ndarray:
+    """Incremental generalized forces δf(t) = f(x(t), u(t), w) − f(trim), shape (k, 6 + n).
+
+    The zero- plus first-order state of the paper's procedure, the LQR acting on the first
+    order (u⁽¹⁾ = −G δx⁽¹⁾), the gust at each strip at time t.
+    """
+
+    def force(x, u, t):
+        R, angles, q, p = model.unpack(x)
+        V = velocities(model, q, p)
+        F, M, Q = generalized_forces(model, angles, V, q, u, result.density, R=R, t=t, wind=gust)
+        return np.concatenate([F, M, Q])
+
+    f0 = force(linear.x0, linear.u0, 0.0)
+    out = []
+    for t, dx, dx1 in zip(times, two.total, two.first_order, strict=True):
+        x = linear.x0 + linear.drift * t + dx
+        out.append(force(x, linear.u0 - G @ dx1, float(t)) - f0)
+    return np.array(out)
+
+
+def fly(offset: float, reading: str) -> dict:
+    """One case through one reading of the gust; root loads by every method, tip motions."""
+    aircraft = with_elastic_axis_offset(load_model("twinjet"), offset)
+    model = build_flight_model(aircraft)
+    result = trim(model, TrimCondition(250.0, 7620.0))
+    linear = linearize(model, result)
+    G = lqr_gain(linear.A, linear.B, *paper_weights(linear))
+    H, duration = READINGS[reading]
+    gust = OneMinusCosineGust(5.0, H, front=front_ahead_of(model.strips.position))
+    times = np.arange(0.0, duration + DT / 2, DT)
+    stations = resolve_stations(aircraft, [f"{c}@root" for c in COMPONENTS])
+    d = fly_gust(model, result, linear, gust, times, method="paper", gain=G, stations=stations)
+    names = [s.name for s in stations]
+    inc = d.load_incremental.sel(station=names)
+    sfm = np.stack([inc.sel(load=k).values for k in LOADS], axis=-1)  # (k, comp, load)
+    y = np.array([offset if c != "aft_fuselage" else 0.0 for c in COMPONENTS])
+    sfm_ea = sfm.copy()
+    sfm_ea[..., 2] = sfm[..., 2] - y * sfm[..., 0]  # T_e = T − y S
+    S = model.structure
+    mats = mdm_matrices(S, solve_modes(S))
+    dq = d.elastic.values
+    two = simulate_two_step(model, result, linear, gust, times, gain=G)
+    assert np.allclose(two.total[:, 6 : 6 + S.n_elastic], dq)  # the same history as fly_gust's
+    df = generalized_force_history(model, result, linear, gust, times, two, G)
+    mdm = np.einsum("clj,kj->kcl", mats["all"], dq)
+    mdm18 = np.einsum("clj,kj->kcl", mats["r18"], dq)
+    mam18 = mdm18 + np.einsum("clj,kj->kcl", mats["res"], df)
+    tips = {
+        c: {
+            "deflection": d.tip_deflection.sel(component=c).values,
+            "twist": d.tip_twist.sel(component=c).values,
+        }
+        for c in COMPONENTS
+    }
+    one_g = d.load_1g.sel(station=names)
+    return {"time": times, "sfm": sfm, "sfm_ea": sfm_ea, "mdm": mdm, "mdm18": mdm18,
+            "mam18": mam18, "tips": tips,
+            "one_g": np.stack([one_g.sel(load=k).values for k in LOADS], axis=-1)}  # fmt: skip
+
+
+def _span(x: np.ndarray) -> str:
+    return f"{x.max():+.4g} / {x.min():+.4g}"
+
+
+def _gap(a: np.ndarray, b: np.ndarray) -> float:
+    # Largest |a − b| over the history, relative to the largest |b|.
+    return float(np.abs(a - b).max() / np.abs(b).max())
+
+
+def report(data: dict) -> None:
+    """Print the tables of docs/loads.md."""
+    for reading in READINGS:
+        # The zero order is rigid: these tip motions are the first order's.
+        print(f"\n## {reading} gust: tip motions (max / min over the history, about trim)")
+        print("| case | wing tip (m) | wing twist (deg) | aft-fus. tip (m) | tail tip (m) "
+              "| tail twist (deg) |")  # fmt: skip
+        print("|---|---|---|---|---|---|")
+        for case in CASES:
+            t = data[reading, case]["tips"]
+            cells = [_span(t["right_wing"]["deflection"]), _span(t["right_wing"]["twist"]),
+                     _span(t["aft_fuselage"]["deflection"]), _span(t["right_tail"]["deflection"]),
+                     _span(t["right_tail"]["twist"])]  # fmt: skip
+            print(f"| {case} | " + " | ".join(cells) + " |")
+        print(f"\n## {reading} gust: root load increments, SFM max / min (N, N m)")
+        print("| case | " + " | ".join(f"{c} {k}" for c in COMPONENTS for k in LOADS) + " |")
+        print("|---" * 10 + "|")
+        for case in CASES:
+            s = data[reading, case]["sfm"]
+            print(f"| {case} | " + " | ".join(_span(s[:, i, j]) for i in range(3)
+                                             for j in range(3)) + " |")  # fmt: skip
+        print(f"\n## {reading} gust: root shear, peak |increment| (N) and gaps to SFM")
+        print("| case | component | SFM | MDM all | MDM(18) | MAM(18) | gap all | gap 18 "
+              "| gap MAM | bending gap all | torsion_ea gap all |")  # fmt: skip
+        print("|---" * 11 + "|")
+        for case in CASES:
+            r = data[reading, case]
+            for i, c in enumerate(COMPONENTS):
+                s = r["sfm"][:, i, 0]
+                peaks = [np.abs(r[m][:, i, 0]).max() for m in ("sfm", "mdm", "mdm18", "mam18")]
+                gaps = [_gap(r[m][:, i, 0], s) for m in ("mdm", "mdm18", "mam18")]
+                gaps.append(_gap(r["mdm"][:, i, 1], r["sfm"][:, i, 1]))
+                # The aft fuselage carries no torsion in symmetric flight (SFM: 1e-8 N m).
+                torsion = r["sfm_ea"][:, i, 2]
+                twist = _gap(r["mdm"][:, i, 2], torsion) if np.abs(torsion).max() > 1e-3 else None
+                cells = [f"{p:,.0f}" for p in peaks] + [f"{g:.0%}" for g in gaps]
+                cells.append("—" if twist is None else f"{twist:.0%}")
+                print(f"| {case} | {c} | " + " | ".join(cells) + " |")
+
+
+def figures(data: dict) -> None:
+    """Draw the two figures."""
+    colours = {1: "C0", 2: "C1", 3: "C2"}
+    fig, axes = plt.subplots(2, 3, figsize=(15, 7.5), constrained_layout=True)
+    for row, reading in enumerate(READINGS):
+        for i, c in enumerate(COMPONENTS):
+            ax = axes[row, i]
+            for case in CASES:
+                r = data[reading, case]
+                t = r["time"]
+                ax.plot(t, r["sfm"][:, i, 0] / 1e3, color=colours[case], lw=1.2,
+                        label=f"SFM, case {case}")  # fmt: skip
+                ax.plot(t, r["mdm"][:, i, 0] / 1e3, color=colours[case], ls="--", lw=1,
+                        label=f"MDM (32), case {case}")  # fmt: skip
+                if case == 2:
+                    ax.plot(t, r["mdm18"][:, i, 0] / 1e3, color="0.4", ls=":", lw=1,
+                            label="MDM(18), case 2")  # fmt: skip
+                    ax.plot(t, r["mam18"][:, i, 0] / 1e3, color="k", ls="-.", lw=0.8,
+                            label="MAM(18), case 2")  # fmt: skip
+            ax.set_title(f"{reading} gust: {c.replace('_', ' ')} root shear increment (kN)",
+                         fontsize=9)  # fmt: skip
+            ax.set_xlabel("time (s)")
+            ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=7, ncol=2)
+    fig.suptitle("Twin-jet, the paper's gust, LQR and procedure: root shear by SFM, MDM "
+                 "and MAM (our Fig. 11)")  # fmt: skip
+    fig.savefig(ROOT / "docs" / "img" / "paper_loads_fig11.png", dpi=90)
+
+    fig, axes = plt.subplots(3, 5, figsize=(19, 9.5), constrained_layout=True)
+    styles = {"literal": "-", "short": "--"}
+    for i, c in enumerate(COMPONENTS):
+        panels = [("deflection", "tip deflection (m)"), ("twist", "tip twist (deg)")]
+        for j, (key, title) in enumerate(panels):
+            ax = axes[i, j]
+            for reading in READINGS:
+                for case in CASES:
+                    r = data[reading, case]
+                    ax.plot(r["time"], r["tips"][c][key], color=colours[case],
+                            ls=styles[reading], lw=1,
+                            label=f"case {case}, {reading}")  # fmt: skip
+            ax.set_title(f"{c.replace('_', ' ')}: {title}", fontsize=9)
+        for j, k in enumerate(LOADS):
+            ax = axes[i, 2 + j]
+            for reading in READINGS:
+                for case in CASES:
+                    r = data[reading, case]
+                    ax.plot(r["time"], r["sfm"][:, i, j] / 1e3, color=colours[case],
+                            ls=styles[reading], lw=1)  # fmt: skip
+            unit = "kN" if k == "shear" else "kN m"
+            ax.set_title(f"{c.replace('_', ' ')}: root {k} increment, SFM ({unit})", fontsize=9)
+        for ax in axes[i]:
+            ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle("Twin-jet, the paper's gust (solid: literal 4-s gust; dashed: H = 30 m, 4 s "
+                 "flown): tip motions and root loads about the trim (our Figs. 12-14)")  # fmt: skip
+    fig.savefig(ROOT / "docs" / "img" / "paper_loads_fig12_14.png", dpi=80)
+
+
+def main() -> None:
+    """Fly the six cases, print the tables, draw the figures."""
+    start = time.perf_counter()
+    data = {(reading, case): fly(offset, reading) for reading in READINGS
+            for case, offset in CASES.items()}  # fmt: skip
+    report(data)
+    figures(data)
+    print(f"\nwrote docs/img/paper_loads_fig11.png, docs/img/paper_loads_fig12_14.png "
+          f"in {time.perf_counter() - start:.0f} s")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
