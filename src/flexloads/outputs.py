@@ -31,13 +31,25 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from flexloads.dynamics.eom import FlightModel, velocities, velocity_jacobian
+from flexloads.dynamics.eom import FlightModel, WindField, velocities, velocity_jacobian
 from flexloads.dynamics.linearize import LinearModel
 from flexloads.dynamics.trim import TrimResult
-from flexloads.loads.linear import LinearLoads, linear_loads
+from flexloads.loads.acceleration import ModeAcceleration, mode_acceleration
+from flexloads.loads.linear import (
+    LOAD_METHODS,
+    RETAINED_DEFAULT,
+    LinearLoads,
+    acceleration_history,
+    acceleration_rows,
+    displacement_history,
+    displacement_rows,
+    linear_loads,
+    summation_history,
+)
 from flexloads.loads.steady import trim_loads
 from flexloads.loads.summation import LOAD_UNITS, LoadModel, build_load_model
 from flexloads.model.schema import CONTROL_NAMES  # the inputs δu: the columns of B and D
+from flexloads.modes import solve_modes
 
 if TYPE_CHECKING:  # only its attributes name, component and station_m are read
     from flexloads.loads.stations import MonitoringStation
@@ -263,7 +275,12 @@ class StationLoadOutputs:
         The same, in `rows` (the rows of `summation_loads` flattened component by
         component, load by load, station by station).
     one_g : ndarray, shape (s, 5)
-        The trim's loads by SFM (`flexloads.loads.steady.trim_loads`), NaN where none.
+        The trim's loads by the method, NaN where none: SFM's `trim_loads`, MDM of the
+        trim deformation, or MAM of the trim deformation and forces (docs/loads.md).
+    method : {"sfm", "mdm", "mam"}
+        The recovery method of `rows`, `outputs`, `one_g` and `history`.
+    mam : ModeAcceleration or None
+        With ``method="mam"``: the retained shape functions and residual flexibility.
     """
 
     stations: tuple[MonitoringStation, ...]
@@ -273,6 +290,48 @@ class StationLoadOutputs:
     index: NDArray[np.int_]
     sfm_index: NDArray[np.int_]
     one_g: NDArray[np.float64]
+    method: str = "sfm"
+    mam: ModeAcceleration | None = None
+
+    def history(
+        self,
+        times: NDArray[np.float64],
+        states: NDArray[np.float64],
+        controls: NDArray[np.float64],
+        density: float,
+        wind: WindField | None = None,
+    ) -> NDArray[np.float64]:
+        """The method's exact (not linearized) loads along a solution, by `rows` order.
+
+        SFM: `flexloads.loads.linear.summation_history`; MDM: of the solution's q
+        (`displacement_history`); MAM: of its q and the applied forces along it
+        (`acceleration_history`).
+
+        Parameters
+        ----------
+        times : ndarray, shape (k,)
+            Sample times (s).
+        states : ndarray, shape (k, 12 + 2n)
+            Full states x.
+        controls : ndarray, shape (k, 4)
+            Full controls u (rad; throttle 1).
+        density : float
+            Air density (kg/m³).
+        wind : callable, optional
+            The wind field the solution flew through.
+
+        Returns
+        -------
+        ndarray, shape (k, rows)
+            Loads (N, N·m); place them with ``arrange(..., sfm_index)``.
+        """
+        if self.method == "mdm":
+            return displacement_history(self.loads, states)
+        if self.method == "mam":
+            assert self.mam is not None
+            return acceleration_history(self.loads, self.mam, times, states, controls, density,
+                                        wind)  # fmt: skip
+        return summation_history(self.loads, times, states, controls, density, wind)
 
     @property
     def units(self) -> tuple[str, ...]:
@@ -322,12 +381,15 @@ def station_load_outputs(
     trim: TrimResult,
     linear: LinearModel,
     stations: Sequence[MonitoringStation],
+    method: str = "sfm",
+    retained: int = RETAINED_DEFAULT,
 ) -> StationLoadOutputs:
     """Output records of the loads at monitoring stations, with their 1-g values.
 
     Only the given stations enter the summation matrices and the complex-step rows, so
     their cost grows with the stations asked for, not with the model's
-    (benchmarks/bench_loads.py).
+    (benchmarks/bench_loads.py). Each method's 1-g values are its own, so that 1-g plus
+    the increment is one method's total (docs/loads.md, "Choosing a method").
 
     Parameters
     ----------
@@ -339,6 +401,13 @@ def station_load_outputs(
         Its linearization (the rows are derivatives about ``linear.x0``).
     stations : sequence of MonitoringStation
         Where (``name``, ``component``, ``station_m``); names must be distinct.
+    method : {"sfm", "mdm", "mam"}, optional
+        Summation of forces (`flexloads.loads.linear.linear_loads`), mode displacement of
+        the full-order q (`displacement_rows`) or mode acceleration (`acceleration_rows`).
+    retained : int, optional
+        MAM only: the number N of lowest elastic aircraft shape functions of the free
+        aircraft (`flexloads.modes.solve_modes`) whose dynamic part is kept; the rest
+        enter by their residual flexibility. Default 18, the paper's.
 
     Returns
     -------
@@ -348,8 +417,11 @@ def station_load_outputs(
     Raises
     ------
     ValueError
-        Repeated station names, an unknown component or a station outside its beam.
+        Repeated station names, an unknown component or a station outside its beam, an
+        unknown method, or `retained` outside 1 to the number of elastic coordinates.
     """
+    if method not in LOAD_METHODS:
+        raise ValueError(f"load method must be one of {LOAD_METHODS}, got {method!r}")
     stations = tuple(stations)
     names = [s.name for s in stations]
     if len(set(names)) != len(names):
@@ -363,10 +435,19 @@ def station_load_outputs(
     full = build_load_model(model, per_component)
     # Only the stations' components: the rows cost one SFM of these per complex step.
     loads = LoadModel(model=full.model, cuts={c: full.cuts[c] for c in per_component})
-    rows = linear_loads(loads, linear, trim.density)
+    mam = None
+    if method == "sfm":
+        rows = linear_loads(loads, linear, trim.density)
+        one_g = np.concatenate([v.values.T.ravel() for v in trim_loads(loads, trim).values()])
+    elif method == "mdm":
+        rows = displacement_rows(loads, linear)
+        one_g = rows.y0
+    else:
+        mam = mode_acceleration(model.structure, solve_modes(model.structure), retained)
+        rows = acceleration_rows(loads, linear, trim.density, mam)
+        one_g = rows.y0
     where = {(c, name, float(r)): i for i, (c, name, r) in
              enumerate(zip(rows.component, rows.load, rows.station, strict=True))}  # fmt: skip
-    one_g_sfm = np.concatenate([v.values.T.ravel() for v in trim_loads(loads, trim).values()])
     x0 = np.asarray(linear.x0, dtype=float)
     outputs: list[Output] = []
     index = np.full((len(stations), len(STATION_LOADS)), -1)
@@ -378,12 +459,13 @@ def station_load_outputs(
                 continue
             index[k, j], sfm_index[k, j] = len(outputs), i
             description = (f"{_LOAD_MEANING[name]}, at {s.component} station {s.station_m:g} m, "
-                           "about the trim (docs/loads.md)")  # fmt: skip
+                           f"about the trim, by {method.upper()} (docs/loads.md)")  # fmt: skip
             outputs.append(Output(f"load/{s.name}/{name}", LOAD_UNITS[name], description,
                                   _load_row(rows, i, x0)))  # fmt: skip
     return StationLoadOutputs(stations=stations, loads=loads, rows=rows, outputs=tuple(outputs),
                               index=index, sfm_index=sfm_index,
-                              one_g=_arrange(one_g_sfm, sfm_index))  # fmt: skip
+                              one_g=_arrange(one_g, sfm_index), method=method,
+                              mam=mam)  # fmt: skip
 
 
 @dataclass(frozen=True)

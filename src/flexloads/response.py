@@ -25,7 +25,7 @@ from flexloads.dynamics.gust_inputs import strip_delays_along_path, strip_gust_i
 from flexloads.dynamics.linearize import LinearModel
 from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import VON_KARMAN_SCALE, OneMinusCosineGust
-from flexloads.loads.linear import summation_history
+from flexloads.loads.linear import LOAD_METHODS, RETAINED_DEFAULT
 from flexloads.model.schema import Aircraft
 from flexloads.outputs import (
     STATION_LOADS,
@@ -66,6 +66,8 @@ def fly_gust(
     gain: NDArray[np.float64] | None = None,
     attrs: dict[str, Any] | None = None,
     stations: Sequence[MonitoringStation] | None = None,
+    load_method: str = "sfm",
+    load_retained: int = RETAINED_DEFAULT,
 ) -> xr.Dataset:
     """First-order response of the trimmed aircraft to a discrete gust.
 
@@ -92,6 +94,11 @@ def fly_gust(
         Case description stored with the result.
     stations : sequence of MonitoringStation, optional
         Monitoring stations (`flexloads.loads.stations`) whose loads the result carries.
+    load_method : {"sfm", "mdm", "mam"}, optional
+        How the station loads are recovered (docs/loads.md, "Choosing a method"):
+        summation of forces, mode displacement or mode acceleration.
+    load_retained : int, optional
+        MAM: the number of retained elastic aircraft shape functions (default 18).
 
     Returns
     -------
@@ -103,10 +110,14 @@ def fly_gust(
         = 1-g + incremental (time, station, load), in N or N m (the ``units`` coordinate
         along ``load``; NaN for a load the component does not have). The increments are
         the linear output rows y = C δx + D δu + F w for ``direct`` and ``paper``, and
-        SFM on the nonlinear history itself, minus the 1-g loads, for ``nonlinear``.
+        the method on the nonlinear history itself, minus the 1-g loads, for
+        ``nonlinear``; the three ``load_*`` variables carry a ``method`` attribute (``sfm``,
+        ``mdm`` or ``mam``) and the 1-g loads are the method's own.
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    if load_method not in LOAD_METHODS:
+        raise ValueError(f"load method must be one of {LOAD_METHODS}, got {load_method!r}")
     times = np.asarray(times, dtype=float)
     dt = float(times[1] - times[0])
     G = np.zeros((4, linear.state_size)) if gain is None else np.asarray(gain, dtype=float)
@@ -137,8 +148,12 @@ def fly_gust(
     case.update(attrs or {})
     n = model.n_elastic
     names = model.structure.coordinate_names[6:]
-    monitored = None if stations is None else station_load_outputs(model, trim, linear, stations)
-    # Nonlinear: the loads come from SFM on the solution, not from the linear rows.
+    monitored = (
+        None
+        if stations is None
+        else station_load_outputs(model, trim, linear, stations, load_method, load_retained)
+    )
+    # Nonlinear: the loads come from the method on the solution, not from the linear rows.
     extra = () if monitored is None or method == "nonlinear" else monitored.outputs
     outputs = output_histories(model, linear.x0, perturbation, controls, vertical, sideways,
                                exact=method == "nonlinear", extra=extra)  # fmt: skip
@@ -147,8 +162,7 @@ def fly_gust(
     if monitored is not None:
         if method == "nonlinear":
             full_controls = linear.u0 + controls
-            exact = summation_history(monitored.loads, times, solution.states, full_controls,
-                                      trim.density, gust)  # fmt: skip
+            exact = monitored.history(times, solution.states, full_controls, trim.density, gust)
             incremental = monitored.arrange(exact, monitored.sfm_index) - monitored.one_g
         else:
             increments = outputs.values[:, len(outputs.names) - len(extra) :]
@@ -179,16 +193,18 @@ def _gust_load_variables(
 ) -> dict[str, tuple]:
     # load_1g, load_incremental and load_total of a gust Dataset.
     units = "N or N m, by load (the units coordinate)"
-    source = ("SFM on the nonlinear history, minus load_1g" if method == "nonlinear"
-              else "linear output rows C dx + D du + F w")  # fmt: skip
+    by = monitored.method.upper()
+    source = (f"{by} on the nonlinear history, minus load_1g" if method == "nonlinear"
+              else f"linear output rows C dx + D du + F w by {by}")  # fmt: skip
     source = f"increment about the trim: {source}"
+    attrs = {"units": units, "method": monitored.method}
     return {
         "load_1g": (("station", "load"), monitored.one_g,
-                    {"units": units, "description": "trim loads by SFM (docs/loads.md)"}),
+                    attrs | {"description": f"trim loads by {by} (docs/loads.md)"}),
         "load_incremental": (("time", "station", "load"), incremental,
-                             {"units": units, "description": source}),
+                             attrs | {"description": source}),
         "load_total": (("time", "station", "load"), monitored.one_g + incremental,
-                       {"units": units, "description": "load_1g + load_incremental"}),
+                       attrs | {"description": "load_1g + load_incremental"}),
     }  # fmt: skip
 
 
@@ -274,6 +290,8 @@ def turbulence_dataset(
     scale: float = VON_KARMAN_SCALE,
     attrs: dict[str, Any] | None = None,
     stations: Sequence[MonitoringStation] | None = None,
+    load_method: str = "sfm",
+    load_retained: int = RETAINED_DEFAULT,
 ) -> xr.Dataset:
     """Continuous-turbulence response of every named output (CS-25.341(b)).
 
@@ -303,6 +321,11 @@ def turbulence_dataset(
         Case description stored with the result.
     stations : sequence of MonitoringStation, optional
         Monitoring stations (`flexloads.loads.stations`) whose loads the result carries.
+    load_method : {"sfm", "mdm", "mam"}, optional
+        How the station loads are recovered (docs/loads.md, "Choosing a method"); the
+        ``load_*`` variables carry it as their ``method`` attribute.
+    load_retained : int, optional
+        MAM: the number of retained elastic aircraft shape functions (default 18).
 
     Raises
     ------
@@ -327,7 +350,13 @@ def turbulence_dataset(
         raise ValueError(f"turbulence intensity must be positive, got {intensity}")
     if direction not in ("vertical", "lateral"):
         raise ValueError(f"direction must be vertical or lateral, got {direction!r}")
-    monitored = None if stations is None else station_load_outputs(model, trim, linear, stations)
+    if load_method not in LOAD_METHODS:
+        raise ValueError(f"load method must be one of {LOAD_METHODS}, got {load_method!r}")
+    monitored = (
+        None
+        if stations is None
+        else station_load_outputs(model, trim, linear, stations, load_method, load_retained)
+    )
     extra = () if monitored is None else monitored.outputs
     outputs = response_outputs(model, linear, gain, extra=extra)
     named = len(outputs.names) - len(extra)  # the registry's; then the station loads
@@ -403,16 +432,20 @@ def _turbulence_load_variables(
     units = "N or N m, by load (the load_units coordinate)"
     increment = intensity * arranged(result.A_bar)
     design = np.stack([monitored.one_g + increment, monitored.one_g - increment])
+    by = {"method": monitored.method}
     return {
         "load_1g": (("station", "load"), monitored.one_g,
-                    {"units": units, "description": "trim loads by SFM (docs/loads.md)"}),
+                    by | {"units": units,
+                          "description": f"trim loads by {monitored.method.upper()} "
+                                         "(docs/loads.md)"}),
         "load_psd": (("omega", "station", "load"), arranged(result.psd),
-                     {"units": "the load's squared per rad/s, per (m/s)² of sigma_w²"}),
+                     by | {"units": "the load's squared per rad/s, per (m/s)² of sigma_w²"}),
         "load_A_bar": (("station", "load"), arranged(result.A_bar),
-                       {"units": "the load's (load_units coordinate) per m/s"}),
-        "load_N0": (("station", "load"), arranged(result.N0), {"units": "Hz"}),
+                       by | {"units": "the load's (load_units coordinate) per m/s"}),
+        "load_N0": (("station", "load"), arranged(result.N0), by | {"units": "Hz"}),
         "load_design_increment": (("station", "load"), increment,
-                                  {"units": units, "description": "U_sigma A_bar"}),
+                                  by | {"units": units, "description": "U_sigma A_bar"}),
         "load_design": (("bound", "station", "load"), design,
-                        {"units": units, "description": "load_1g ± U_sigma A_bar (CS-25.341(b))"}),
+                        by | {"units": units,
+                              "description": "load_1g ± U_sigma A_bar (CS-25.341(b))"}),
     }  # fmt: skip

@@ -32,7 +32,9 @@ def _moments(beam: Beam, q: NDArray, r: NDArray, paper: bool) -> tuple[NDArray, 
     d = beam.dofs
 
     def column(name: str) -> NDArray:
-        return np.interp(r, beam.station, beam.column(name))
+        # Broadcast over the columns of a 2-D q (the operator on unit vectors).
+        c = np.interp(r, beam.station, beam.column(name))
+        return c if q.ndim == 1 else c[:, None]
 
     kappa = ddphi_u @ q[d.bending]
     tau = dphi_t @ q[d.torsion]
@@ -48,6 +50,45 @@ def _moments(beam: Beam, q: NDArray, r: NDArray, paper: bool) -> tuple[NDArray, 
             kappa_l = kappa_l - column("ea_offset_normal") * (ddphi_t @ q[d.torsion])
         lateral = -column("EI_lateral") * kappa_l
     return bending, torsion, lateral
+
+
+def _loads(
+    structure: Structure,
+    q: NDArray,
+    stations: dict[str, ArrayLike] | None,
+    slope_step: float,
+    components: tuple[str, ...] | None = None,
+) -> dict[str, StationLoads]:
+    # q of shape (n,) gives loads; the identity (n, n) gives the linear operator, the values
+    # then of shape (m, loads, n). The same code for both, so the two agree to round-off.
+    stations = dict(stations or {})
+    paper = structure.aircraft.strain_energy == "paper"
+    out = {}
+    for beam in structure.beams:
+        if components is not None and beam.name not in components:
+            continue
+        L = beam.component.length
+        default = np.unique(np.concatenate([[0.0], beam.station, [L]]))
+        r = np.asarray(stations.get(beam.name, default), dtype=float).reshape(-1)
+        bending, torsion, lateral = _moments(beam, q, r, paper)
+        h = slope_step * L
+        lo, hi = np.maximum(r - h, 0.0), np.minimum(r + h, L)
+        step = (hi - lo) if q.ndim == 1 else (hi - lo)[:, None]
+        b_lo, _, l_lo = _moments(beam, q, lo, paper)
+        b_hi, _, l_hi = _moments(beam, q, hi, paper)
+        cols = [-(b_hi - b_lo) / step, bending, torsion]
+        names: tuple[str, ...] = MDM_NAMES
+        if beam.dofs.lateral is not None:
+            cols += [-(l_hi - l_lo) / step, lateral]
+            names = names + MDM_LATERAL
+        out[beam.name] = StationLoads(
+            component=beam.name,
+            station=r,
+            names=names,
+            units=tuple(LOAD_UNITS[n] for n in names),
+            values=np.stack(cols, axis=1),
+        )
+    return out
 
 
 def displacement_loads(
@@ -77,32 +118,37 @@ def displacement_loads(
         Per component ``shear``, ``bending``, ``torsion_ea`` (about the e.a) and, on a
         beam that bends laterally, ``lateral_shear``, ``lateral_bending`` (N, N·m).
     """
-    q = np.asarray(q)
-    stations = dict(stations or {})
-    paper = structure.aircraft.strain_energy == "paper"
-    out = {}
-    for beam in structure.beams:
-        L = beam.component.length
-        default = np.unique(np.concatenate([[0.0], beam.station, [L]]))
-        r = np.asarray(stations.get(beam.name, default), dtype=float).reshape(-1)
-        bending, torsion, lateral = _moments(beam, q, r, paper)
-        h = slope_step * L
-        lo, hi = np.maximum(r - h, 0.0), np.minimum(r + h, L)
-        b_lo, _, l_lo = _moments(beam, q, lo, paper)
-        b_hi, _, l_hi = _moments(beam, q, hi, paper)
-        cols = [-(b_hi - b_lo) / (hi - lo), bending, torsion]
-        names: tuple[str, ...] = MDM_NAMES
-        if beam.dofs.lateral is not None:
-            cols += [-(l_hi - l_lo) / (hi - lo), lateral]
-            names = names + MDM_LATERAL
-        out[beam.name] = StationLoads(
-            component=beam.name,
-            station=r,
-            names=names,
-            units=tuple(LOAD_UNITS[n] for n in names),
-            values=np.stack(cols, axis=1),
-        )
-    return out
+    return _loads(structure, np.asarray(q), stations, slope_step)
 
 
-__all__ = ["displacement_loads"]
+def displacement_operator(
+    structure: Structure,
+    stations: dict[str, ArrayLike],
+    slope_step: float = 1e-5,
+) -> dict[str, StationLoads]:
+    """The MDM loads' linear map of the elastic coordinates, at the given components only.
+
+    MDM loads are linear in q (curvatures, twist rates and their central-difference
+    slopes), so ``displacement_loads(structure, q)[c].values`` equals
+    ``displacement_operator(structure, ...)[c].values @ q`` to round-off.
+
+    Parameters
+    ----------
+    structure : Structure
+        The structure.
+    stations : dict of str to array_like
+        Stations (m) of each component wanted; components left out are skipped.
+    slope_step : float, optional
+        As in `displacement_loads` (-).
+
+    Returns
+    -------
+    dict of str to StationLoads
+        Per component, ``values`` of shape (m, loads, n): N or N·m per unit elastic
+        coordinate, loads as `displacement_loads` names them.
+    """
+    n = structure.K.shape[0] - 6
+    return _loads(structure, np.eye(n), stations, slope_step, tuple(stations))
+
+
+__all__ = ["displacement_loads", "displacement_operator"]

@@ -1,10 +1,24 @@
-"""Station loads as outputs of the linear model: y = y₀ + C δx + D δu + F w.
+"""Station loads as outputs of the linear model: y = y₀ + C δx + D δu + F w, by three methods.
 
-The rows are the exact first derivatives of SFM composed with the equations of motion,
-y(x, u, w) = SFM(x, ẋ = f(x, u, w), u, w), about the trimmed state, by complex step like
-A, B and E themselves (`flexloads.dynamics.linearize`): the accelerations inside are
-those of δẋ = A δx + B δu + E w, and the velocity perturbation includes the δq term of
-V = M(q)⁻¹ p (the reference notes on Eq. (23)).
+SFM (`linear_loads`): the rows are the exact first derivatives of SFM composed with the
+equations of motion, y(x, u, w) = SFM(x, ẋ = f(x, u, w), u, w), about the trimmed state,
+by complex step like A, B and E themselves (`flexloads.dynamics.linearize`): the
+accelerations inside are those of δẋ = A δx + B δu + E w, and the velocity perturbation
+includes the δq term of V = M(q)⁻¹ p (the reference notes on Eq. (23)).
+
+MDM (`displacement_rows`): the loads of the elastic coordinates through the stiffness,
+linear in q, so the rows are C alone, on the q columns, exact (no complex step).
+
+MAM (`acceleration_rows`): the MDM rows of the part of q on the N retained elastic
+aircraft shape functions, P_r q with P_r the elastic block of Φ_r Φ_rᵀ M(0), plus the MDM
+rows of the residual flexibility's deflection G_res f under the generalized forces f of
+aerodynamics, gravity and thrust (`flexloads.dynamics.eom.generalized_forces`), whose
+derivatives in δx, δu and w come by complex step.
+
+Every method's rows carry the loads named by `flexloads.loads.summation.load_names`, in
+the same order; MDM's ``torsion`` (about the r.a) is its ``torsion_ea`` moved to the cut's
+r.a point by the shears' arms, T = T_e + ((e − c) × F)·twist with the undeformed offset
+e − c and F = −S normal − S_l aft, as SFM relates them (docs/loads.md).
 """
 
 from __future__ import annotations
@@ -15,9 +29,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from flexloads.derivatives import complex_step_jacobian
-from flexloads.dynamics.eom import WindField, rhs
+from flexloads.dynamics.eom import WindField, generalized_forces, rhs, velocities
 from flexloads.dynamics.linearize import LinearModel, strip_wind
+from flexloads.loads.acceleration import ModeAcceleration
+from flexloads.loads.displacement import displacement_operator
 from flexloads.loads.summation import LOAD_UNITS, LoadModel, load_names, summation_loads
+
+LOAD_METHODS: tuple[str, ...] = ("sfm", "mdm", "mam")
+# The paper's number of retained elastic aircraft shape functions (its 24-DOF model).
+RETAINED_DEFAULT = 18
 
 
 @dataclass(frozen=True)
@@ -72,6 +92,155 @@ def _stack(loads: LoadModel, x, u, density, wind=None) -> NDArray:
     return np.concatenate([got[name].values.T.ravel() for name in loads.cuts])
 
 
+def _row_labels(loads: LoadModel) -> tuple[list[str], list[str], NDArray, list[str]]:
+    component, load, station, units = [], [], [], []
+    for name, cut in loads.cuts.items():
+        for what in load_names(cut.lateral):
+            component += [name] * len(cut.station)
+            load += [what] * len(cut.station)
+            station.append(cut.station)
+            units += [LOAD_UNITS[what]] * len(cut.station)
+    return component, load, np.concatenate(station), units
+
+
+def displacement_matrix(loads: LoadModel) -> NDArray[np.float64]:
+    """MDM loads per unit elastic coordinate, in the order of `linear_loads`' rows.
+
+    Parameters
+    ----------
+    loads : LoadModel
+        Its cuts (components and stations) say which loads; its structure gives them.
+
+    Returns
+    -------
+    ndarray, shape (rows, n)
+        ∂y/∂q (N or N·m per unit coordinate); y = matrix @ q exactly, MDM being linear.
+    """
+    structure = loads.model.structure
+    operator = displacement_operator(structure, {c: cut.station for c, cut in loads.cuts.items()})
+    blocks = []
+    for name, cut in loads.cuts.items():
+        got = operator[name]
+        by = {what: got.values[:, i, :] for i, what in enumerate(got.names)}  # (m, n) each
+        a = cut.beam.axes
+        arm = cut.ea_point - cut.cut_point  # (m, 3): undeformed e − c
+        # T = T_e + ((e − c) × F)·twist with F = −S normal − S_l aft.
+        lever = (np.cross(arm, a.normal) @ a.twist)[:, None]
+        by["torsion"] = by["torsion_ea"] - lever * by["shear"]
+        if cut.lateral:
+            lever = (np.cross(arm, a.aft) @ a.twist)[:, None]
+            by["torsion"] = by["torsion"] - lever * by["lateral_shear"]
+        blocks += [by[what] for what in load_names(cut.lateral)]
+    return np.concatenate(blocks, axis=0)
+
+
+def displacement_rows(loads: LoadModel, linear: LinearModel) -> LinearLoads:
+    """The output rows of every station load by mode displacement (MDM) about a trim.
+
+    Parameters
+    ----------
+    loads : LoadModel
+        Components and stations (`build_load_model`).
+    linear : LinearModel
+        The linearization; its x0 gives the trim deformation (the 1-g loads y₀).
+
+    Returns
+    -------
+    LinearLoads
+        C nonzero on the q columns only (D, F, F_lateral zero); y₀ the MDM loads of the
+        trim deformation. Rows as `linear_loads`.
+    """
+    model = loads.model
+    n = model.n_elastic
+    component, load, station, units = _row_labels(loads)
+    Q = displacement_matrix(loads)
+    C = np.zeros((len(Q), 12 + 2 * n))
+    C[:, 6 : 6 + n] = Q
+    q0 = model.unpack(np.asarray(linear.x0, dtype=float))[2]
+    strips = len(model.strips.station)
+    return LinearLoads(
+        component=tuple(component), load=tuple(load), station=station, units=tuple(units),
+        y0=Q @ q0, C=C, D=np.zeros((len(Q), 4)), F=np.zeros((len(Q), strips)),
+        F_lateral=np.zeros((len(Q), strips)),
+    )  # fmt: skip
+
+
+def _forces(model, x, u, density, t=0.0, wind=None) -> NDArray:
+    # The applied generalized forces over V at a state: aerodynamics, gravity, thrust.
+    R, angles, q, p = model.unpack(x)
+    V = velocities(model, q, p)
+    return np.concatenate(generalized_forces(model, angles, V, q, u, density, R, t, wind))
+
+
+def retained_projector(mam: ModeAcceleration, mass: NDArray[np.float64]) -> NDArray[np.float64]:
+    """P_r: the part of q on the retained shape functions, q_r = P_r q.
+
+    The elastic block of Φ_r Φ_rᵀ M(0) acting on [0; q]: the M(0)- (equivalently K-)
+    orthogonal projection of the deformation on the retained functions, docs/loads.md.
+
+    Parameters
+    ----------
+    mam : ModeAcceleration
+        Its retained shapes (`flexloads.loads.acceleration.mode_acceleration`).
+    mass : ndarray, shape (6 + n, 6 + n)
+        M(0) of the structure (`Structure.M0`).
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+        The projector (not symmetric; P_r² = P_r).
+    """
+    return mam.shapes[6:] @ (mam.shapes.T @ mass)[:, 6:]
+
+
+def acceleration_rows(
+    loads: LoadModel, linear: LinearModel, density: float, mam: ModeAcceleration
+) -> LinearLoads:
+    """The output rows of every station load by mode acceleration (MAM) about a trim.
+
+    y = Q (P_r q + [G_res f]_q) with Q the MDM rows (`displacement_matrix`), P_r the
+    projection on the retained shape functions (`retained_projector`) and f(x, u, w) the
+    applied generalized forces, differentiated by complex step.
+
+    Parameters
+    ----------
+    loads : LoadModel
+        Components and stations.
+    linear : LinearModel
+        The linearization (x0, u0) to differentiate about.
+    density : float
+        Air density of the trim (kg/m³).
+    mam : ModeAcceleration
+        Retained shape functions and residual flexibility.
+
+    Returns
+    -------
+    LinearLoads
+        Rows as `linear_loads`; y₀ the MAM loads of the trim.
+    """
+    model = loads.model
+    n = model.n_elastic
+    x0, u0 = np.asarray(linear.x0, dtype=float), np.asarray(linear.u0, dtype=float)
+    component, load, station, units = _row_labels(loads)
+    Q = displacement_matrix(loads)
+    P = retained_projector(mam, model.structure.M0)
+    R = Q @ mam.residual[6:]  # loads per unit generalized force over V
+    still = np.zeros(len(model.strips.station))
+    C = R @ complex_step_jacobian(lambda x: _forces(model, x, u0, density), x0)
+    C[:, 6 : 6 + n] += Q @ P
+    q0 = model.unpack(x0)[2]
+    return LinearLoads(
+        component=tuple(component), load=tuple(load), station=station, units=tuple(units),
+        y0=Q @ (P @ q0) + R @ _forces(model, x0, u0, density),
+        C=C,
+        D=R @ complex_step_jacobian(lambda u: _forces(model, x0, u, density), u0),
+        F=R @ complex_step_jacobian(
+            lambda w: _forces(model, x0, u0, density, wind=strip_wind(w)), still),
+        F_lateral=R @ complex_step_jacobian(
+            lambda w: _forces(model, x0, u0, density, wind=strip_wind(w, True)), still),
+    )  # fmt: skip
+
+
 def linear_loads(loads: LoadModel, linear: LinearModel, density: float) -> LinearLoads:
     """The output rows C, D, F of every station load about the linear model's trim.
 
@@ -90,18 +259,12 @@ def linear_loads(loads: LoadModel, linear: LinearModel, density: float) -> Linea
         Rows ordered by component, then load, then station.
     """
     x0, u0 = linear.x0, linear.u0
-    component, load, station, units = [], [], [], []
-    for name, cut in loads.cuts.items():
-        for what in load_names(cut.lateral):
-            component += [name] * len(cut.station)
-            load += [what] * len(cut.station)
-            station.append(cut.station)
-            units += [LOAD_UNITS[what]] * len(cut.station)
+    component, load, station, units = _row_labels(loads)
     still = np.zeros(len(loads.model.strips.station))
     return LinearLoads(
         component=tuple(component),
         load=tuple(load),
-        station=np.concatenate(station),
+        station=station,
         units=tuple(units),
         y0=_stack(loads, x0, u0, density),
         C=complex_step_jacobian(lambda x: _stack(loads, x, u0, density), x0),
@@ -155,4 +318,82 @@ def summation_history(
     return np.array(out).reshape(len(times), -1)
 
 
-__all__ = ["LinearLoads", "linear_loads", "summation_history"]
+def displacement_history(loads: LoadModel, states: NDArray[np.float64]) -> NDArray[np.float64]:
+    """MDM along a solution (its elastic coordinates), in the order of `linear_loads`' rows.
+
+    Parameters
+    ----------
+    loads : LoadModel
+        Components and stations.
+    states : ndarray, shape (k, 12 + 2n)
+        Full states x at the samples.
+
+    Returns
+    -------
+    ndarray, shape (k, rows)
+        Loads (N, N·m).
+    """
+    n = loads.model.n_elastic
+    return np.asarray(states, dtype=float)[:, 6 : 6 + n] @ displacement_matrix(loads).T
+
+
+def acceleration_history(
+    loads: LoadModel,
+    mam: ModeAcceleration,
+    times: NDArray[np.float64],
+    states: NDArray[np.float64],
+    controls: NDArray[np.float64],
+    density: float,
+    wind: WindField | None = None,
+) -> NDArray[np.float64]:
+    """MAM along a solution of the equations of motion, in the order of `linear_loads`' rows.
+
+    At each sample, the MDM loads of P_r q + [G_res f]_q: the retained part of the
+    solution's own q and the residual flexibility under the applied generalized forces
+    f at that state, controls and wind (`flexloads.dynamics.eom.generalized_forces`).
+
+    Parameters
+    ----------
+    loads : LoadModel
+        Components and stations.
+    mam : ModeAcceleration
+        Retained shape functions and residual flexibility.
+    times : ndarray, shape (k,)
+        Sample times (s), passed to `wind`.
+    states : ndarray, shape (k, 12 + 2n)
+        Full states x at the samples.
+    controls : ndarray, shape (k, 4)
+        Full controls u at the samples (rad; throttle 1).
+    density : float
+        Air density (kg/m³).
+    wind : callable, optional
+        The wind field the solution flew through.
+
+    Returns
+    -------
+    ndarray, shape (k, rows)
+        Loads (N, N·m).
+    """
+    model = loads.model
+    n = model.n_elastic
+    states = np.asarray(states, dtype=float)
+    forces = np.array([_forces(model, x, u, density, float(t), wind)
+                       for t, x, u in zip(times, states, controls, strict=True)])  # fmt: skip
+    P = retained_projector(mam, model.structure.M0)
+    q = states[:, 6 : 6 + n] @ P.T + forces @ mam.residual[6:].T
+    return q @ displacement_matrix(loads).T
+
+
+__all__ = [
+    "LOAD_METHODS",
+    "RETAINED_DEFAULT",
+    "LinearLoads",
+    "acceleration_history",
+    "acceleration_rows",
+    "displacement_history",
+    "displacement_matrix",
+    "displacement_rows",
+    "linear_loads",
+    "retained_projector",
+    "summation_history",
+]
