@@ -3,19 +3,23 @@
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import re
 import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 import numpy as np
+import xarray as xr
 
 from flexloads.control.lqr import PAPER_Q_RIGID, PAPER_R, LQRError, lqr_gain, lqr_weights
 from flexloads.dynamics.eom import FlightModel, build_flight_model
 from flexloads.dynamics.trim import TrimCondition, TrimResult, trim
+from flexloads.loads.peaks import EXTREMES
+from flexloads.loads.stations import MonitoringStation, resolve_stations
 from flexloads.model import ModelError, bundled_models, load_model
 from flexloads.model.schema import Aircraft
 from flexloads.model.variants import with_elastic_axis_offset
@@ -605,3 +609,237 @@ def finite_or_none(value: float) -> float | None:
         It, or None.
     """
     return float(value) if np.isfinite(value) else None
+
+
+# Station loads cost the complex-step load rows, about 1.1 s per case on the twin-jet
+# whatever the number of stations (benchmarks/bench_loads.py): gust and turbulence compute
+# them only when asked (--loads or --station).
+STATION_LOADS_COST = "about 1 s more per case on the twin-jet"
+
+
+def add_station_argument(parser: argparse.ArgumentParser, default: str) -> None:
+    """``--station NAME|COMPONENT:STATION`` (repeatable), checked by `check_station_specs`.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        A sub-command's parser (``loads``, ``gust``, ``turbulence``).
+    default : str
+        What the sub-command does without ``--station``, for the help.
+    """
+    parser.add_argument(
+        "--station",
+        action="append",
+        metavar="NAME|COMPONENT:STATION",
+        help="a monitoring station: a name (the model file's, or a default one such as "
+        "right_wing@root or right_wing@0.25) or COMPONENT:STATION_M, m along its r.a from "
+        f"its root; repeat for more ({default})",
+    )
+
+
+def check_station_specs(specs: Sequence[str] | None) -> None:
+    """The form of each ``--station``, before any model is read.
+
+    A name can only be checked against the model (`resolve_stations`); here an empty spec
+    or a ``COMPONENT:STATION_M`` whose station is not a number of 0 m or more.
+
+    Parameters
+    ----------
+    specs : sequence of str or None
+        The ``--station`` values.
+
+    Raises
+    ------
+    ModelError
+        ``command line: --station: ...``, naming the spec.
+    """
+    for spec in specs or ():
+        if not spec.strip():
+            raise ModelError("command line", "--station", "is empty")
+        if ":" not in spec:
+            continue  # a name: only the model can say whether it is one
+        component, _, number = spec.rpartition(":")
+        try:
+            station = float(number)
+        except ValueError:
+            station = math.nan
+        if not component or not math.isfinite(station) or station < 0.0:
+            raise ModelError(
+                "command line",
+                "--station",
+                f"{spec!r}: not COMPONENT:STATION_M with a station of 0 m or more",
+            )
+
+
+def stations_of(args: argparse.Namespace) -> tuple[MonitoringStation, ...] | None:
+    """The monitoring stations a command asks for, checked against the model file alone.
+
+    Reads the model file only (no structure is built), so that an unknown station or one
+    outside its beam is refused before any work.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments: ``model``, ``station`` (list or None) and, where the command has
+        it, ``loads`` (False: no station loads unless ``--station`` is given).
+
+    Returns
+    -------
+    tuple of MonitoringStation or None
+        The ``--station`` ones in order, or the defaults and the model file's; None where
+        the command has ``--loads``, not given, and no ``--station``.
+    """
+    if not args.station and getattr(args, "loads", True) is False:
+        return None
+    return resolve_stations(load_model(args.model), args.station)
+
+
+def peak_document(peaks: xr.Dataset) -> list[dict[str, Any]]:
+    """The peaks of `flexloads.loads.peaks.peak_loads` as JSON-ready records.
+
+    Parameters
+    ----------
+    peaks : xarray.Dataset
+        Peak loads (station, load, extreme, correlated_load).
+
+    Returns
+    -------
+    list of dict
+        One record per station: ``name``, ``component``, ``station_m`` (m) and ``loads``,
+        for each load the station has: ``units`` and, for ``max`` and ``min``, ``total``,
+        ``one_g``, ``incremental`` (N or N m), ``time_s`` (s) and ``correlated`` (each
+        load's total at that instant).
+    """
+    loads = [str(v) for v in peaks["load"].values]
+    units = [str(v) for v in peaks["load_units"].values]
+    records = []
+    for i, name in enumerate(peaks["station"].values):
+        entry: dict[str, Any] = {"name": str(name)}
+        if "station_component" in peaks.coords:
+            entry["component"] = str(peaks["station_component"].values[i])
+            entry["station_m"] = float(peaks["station_m"].values[i])
+        per_load: dict[str, Any] = {}
+        for j, load in enumerate(loads):
+            times = peaks["peak_time"].values[i, j]
+            if not np.isfinite(times).all():
+                continue  # a load this component does not have
+            record: dict[str, Any] = {"units": units[j]}
+            for e, extreme in enumerate(EXTREMES):
+                correlated = peaks["correlated_load_at_peak"].values[i, j, e]
+                record[extreme] = {
+                    "total": float(peaks["peak_total"].values[i, j, e]),
+                    "one_g": float(peaks["peak_1g"].values[i, j, e]),
+                    "incremental": float(peaks["peak_incremental"].values[i, j, e]),
+                    "time_s": float(times[e]),
+                    "correlated": {
+                        other: float(correlated[k])
+                        for k, other in enumerate(loads)
+                        if math.isfinite(correlated[k])
+                    },
+                }
+            per_load[load] = record
+        entry["loads"] = per_load
+        records.append(entry)
+    return records
+
+
+def peak_table(peaks: xr.Dataset) -> str:
+    """The peaks as a table, two lines (max, min) per station and load it has.
+
+    Parameters
+    ----------
+    peaks : xarray.Dataset
+        Peak loads (`flexloads.loads.peaks.peak_loads`).
+
+    Returns
+    -------
+    str
+        The table: station, load, extreme, 1-g, incremental and total (N or N m, the unit
+        column), time (s).
+    """
+    lines = [
+        f"{'station':<24} {'load':<16} {'':3} {'1-g':>12} {'incremental':>12} "
+        f"{'total':>12} {'time (s)':>9}  unit"
+    ]
+    for record in peak_document(peaks):
+        for load, entry in record["loads"].items():
+            for extreme in EXTREMES:
+                peak = entry[extreme]
+                lines.append(
+                    f"{record['name']:<24} {load:<16} {extreme:3} {peak['one_g']:>12.5g} "
+                    f"{peak['incremental']:>12.5g} {peak['total']:>12.5g} "
+                    f"{peak['time_s']:>9.4f}  {entry['units']}"
+                )
+    return "\n".join(lines)
+
+
+def design_document(dataset: xr.Dataset) -> list[dict[str, Any]]:
+    """The station loads of a turbulence Dataset as JSON-ready records (CS-25.341(b)).
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        `flexloads.response.turbulence_dataset` with stations: ``load_1g``,
+        ``load_A_bar``, ``load_N0``, ``load_design_increment`` and ``load_design``.
+
+    Returns
+    -------
+    list of dict
+        One record per station: ``name``, ``component``, ``station_m`` (m) and ``loads``,
+        for each load the station has: ``units``, ``one_g`` (N or N m), ``A_bar`` (per
+        m/s), ``design_increment`` = U_σ·Ā, ``max`` and ``min`` = 1-g ± U_σ·Ā, ``N0_hz``
+        (None where it is not finite).
+    """
+    loads = [str(v) for v in dataset["load"].values]
+    units = [str(v) for v in dataset["load_units"].values]
+    design = dataset["load_design"].transpose("bound", "station", "load").values
+    records = []
+    for i, name in enumerate(dataset["station"].values):
+        per_load: dict[str, Any] = {}
+        for j, load in enumerate(loads):
+            one_g = float(dataset["load_1g"].values[i, j])
+            if not math.isfinite(one_g):
+                continue  # a load this component does not have
+            per_load[load] = {
+                "units": units[j],
+                "one_g": one_g,
+                "A_bar": float(dataset["load_A_bar"].values[i, j]),
+                "design_increment": float(dataset["load_design_increment"].values[i, j]),
+                "max": float(design[0, i, j]),
+                "min": float(design[1, i, j]),
+                "N0_hz": finite_or_none(float(dataset["load_N0"].values[i, j])),
+            }
+        records.append({"name": str(name),
+                        "component": str(dataset["station_component"].values[i]),
+                        "station_m": float(dataset["station_m"].values[i]),
+                        "loads": per_load})  # fmt: skip
+    return records
+
+
+def design_table(dataset: xr.Dataset) -> str:
+    """The turbulence design loads as a table, one line per station and load it has.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        A turbulence Dataset with stations (`design_document`).
+
+    Returns
+    -------
+    str
+        The table: station, load, 1-g, U_sigma·A-bar, design max and min (N or N m, the
+        unit column) and N0 (Hz).
+    """
+    lines = [
+        f"{'station':<24} {'load':<16} {'1-g':>12} {'U_sigma*A-bar':>13} {'design max':>12} "
+        f"{'design min':>12} {'N0 (Hz)':>8}  unit"
+    ]
+    for record in design_document(dataset):
+        for load, entry in record["loads"].items():
+            n0 = "-" if entry["N0_hz"] is None else f"{entry['N0_hz']:.3f}"
+            lines.append(
+                f"{record['name']:<24} {load:<16} {entry['one_g']:>12.5g} "
+                f"{entry['design_increment']:>13.5g} {entry['max']:>12.5g} "
+                f"{entry['min']:>12.5g} {n0:>8}  {entry['units']}"
+            )
+    return "\n".join(lines)

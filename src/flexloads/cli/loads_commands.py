@@ -1,17 +1,31 @@
-"""The ``loads`` sub-command: peak loads at monitoring stations through a 1-cosine gust."""
+"""The ``loads`` sub-command: loads at monitoring stations through a 1-cosine gust or in
+continuous turbulence, and the load distributions along every beam."""
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import xarray as xr
 
-from flexloads.cli.common import add_model_argument, check_memory, load_flight_model
+from flexloads.cli.common import (
+    FLIGHT_PROFILE_FACTOR,
+    INTENSITY,
+    add_model_argument,
+    add_station_argument,
+    check_memory,
+    check_output_folder,
+    check_station_specs,
+    design_document,
+    design_table,
+    load_flight_model,
+    peak_document,
+    peak_table,
+    stations_of,
+)
 
 # Private helpers of the gust command, imported rather than copied: one definition of the
 # gust case (its options, checks, trim and linearization, description).
@@ -25,13 +39,21 @@ from flexloads.cli.response_commands import (
     add_time_arguments,
     gust_memory,
 )
-from flexloads.loads.peaks import EXTREMES, peak_loads
-from flexloads.loads.stations import resolve_stations
-from flexloads.model import ModelError, load_model
-from flexloads.response import fly_gust
+from flexloads.dynamics.eom import FlightModel
+from flexloads.gust import continuous_turbulence_intensity
+from flexloads.loads import build_load_model
+from flexloads.loads.peaks import peak_loads
+from flexloads.loads.stations import MonitoringStation
+from flexloads.model import ModelError
+from flexloads.outputs import STATION_LOADS
+from flexloads.response import fly_gust, turbulence_dataset
 from flexloads.results import write_netcdf
 
 LOADS_FILE = "loads.nc"
+DISTRIBUTIONS_FILE = "load_distributions.nc"
+# Bytes per sample, station and load of a gust's station loads: the output history, the
+# incremental and total arrays and the file's copy, float64.
+_LOAD_BYTES = 8.0 * 4
 
 
 def register(sub: Any) -> None:
@@ -44,164 +66,197 @@ def register(sub: Any) -> None:
     """
     loads = sub.add_parser(
         "loads",
-        help="peak loads at monitoring stations through a 1-cosine gust",
+        help="loads at monitoring stations through a 1-cosine gust or in turbulence",
         description="Trim, linearize and fly the aircraft through a 1-cosine gust (the "
         "options of gust). Prints the largest and smallest shear, bending moment and "
         "torsion (lateral too on a fuselage) at each monitoring station: 1-g, incremental "
         "and total, with the time of each (--json: one JSON document, with the correlated "
-        "loads at each peak). Stations: by default the root of every component, 25, 50 and "
-        "75 % of the span of wings and tails, and those of the model file's "
-        "[[monitoring_stations]]. With --out, writes the station loads over time and their "
-        "peaks to FOLDER/loads.nc.",
+        "loads at each peak). With --turbulence, the continuous-turbulence case of "
+        "turbulence instead (CS-25.341(b)): per station and load the 1-g load, U_sigma*A-bar, "
+        "the design loads 1-g ± U_sigma*A-bar and N0. Stations: by default the root of every "
+        "component, 25, 50 and 75 % of the span of wings and tails, and those of the model "
+        f"file's [[monitoring_stations]]. With --out, writes the station loads to "
+        f"FOLDER/{LOADS_FILE} and the loads at every section of every beam to "
+        f"FOLDER/{DISTRIBUTIONS_FILE} (docs/loads.md, 'From the command line').",
     )
     add_model_argument(loads)
     add_gust_arguments(loads)
     _add_case_arguments(loads)
     add_time_arguments(loads)
-    loads.add_argument(
-        "--station",
-        action="append",
-        metavar="NAME|COMPONENT:STATION",
-        help="a monitoring station: a name (the model file's, or a default one such as "
-        "right_wing@root or right_wing@0.25) or COMPONENT:STATION_M, m along its r.a from "
-        "its root; repeat for more (default: the defaults and the model file's)",
-    )
+    loads.add_argument("--turbulence", action="store_true",
+                       help="continuous turbulence (the case of turbulence) instead of the "
+                       "gust; --lateral: lateral turbulence")  # fmt: skip
+    loads.add_argument("--intensity", type=INTENSITY, metavar="U_SIGMA",
+                       help=f"with --turbulence: U_sigma, m/s TAS, in {INTENSITY.text} "
+                       "(default: CS-25's at the altitude × --fg, F_g in "
+                       f"{FLIGHT_PROFILE_FACTOR.text})")  # fmt: skip
+    add_station_argument(loads, "default: the defaults and the model file's")
     loads.add_argument("--json", action="store_true", help="print one JSON document")
     loads.add_argument(
         "--out",
         metavar="FOLDER",
-        help=f"write FOLDER/{LOADS_FILE} (the folder is made if missing)",
+        help=f"write FOLDER/{LOADS_FILE} and FOLDER/{DISTRIBUTIONS_FILE} (the folder is made "
+        "if missing)",
     )
     loads.set_defaults(run=_run_loads, check=_check_loads)
 
 
 def _check_loads(args: argparse.Namespace) -> None:
-    # Before any model is loaded: the gust's own checks (--dt, --fg, --out), then the
-    # form of each --station; names and beams are checked against the model file next.
-    _check_gust(args)
-    for spec in args.station or ():
-        if not spec.strip():
-            raise ModelError("command line", "--station", "is empty")
-        if ":" not in spec:
-            continue  # a name: only the model can say whether it is one
-        component, _, number = spec.rpartition(":")
-        try:
-            station = float(number)
-        except ValueError:
-            station = math.nan
-        if not component or not math.isfinite(station) or station < 0.0:
-            raise ModelError(
-                "command line",
-                "--station",
-                f"{spec!r}: not COMPONENT:STATION_M with a station of 0 m or more",
-            )
+    # Before any model is loaded: the case's own checks (--dt, --fg, --out), then the form
+    # of each --station; names and beams are checked against the model file next.
+    if args.turbulence:
+        for given, option in ((args.cs25, "--cs25"), (args.gradient is not None, "--gradient")):
+            if given:
+                raise ModelError("command line", option, "is a gust's: not used with --turbulence")
+        if args.intensity is not None and args.fg is not None:
+            raise ModelError("command line", "--fg", "is not used with --intensity")
+        if args.out is not None:
+            check_output_folder(args.out)
+    else:
+        if args.intensity is not None:
+            raise ModelError("command line", "--intensity", "is only used with --turbulence")
+        _check_gust(args)
+    check_station_specs(args.station)
+
+
+def section_stations(model: FlightModel) -> tuple[MonitoringStation, ...]:
+    """A station at every section of every beam: root, section stations, tip.
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model.
+
+    Returns
+    -------
+    tuple of MonitoringStation
+        The default stations of `flexloads.loads.build_load_model`, component by component
+        from root to tip, named ``<component>#<index>``.
+    """
+    cuts = build_load_model(model).cuts
+    return tuple(MonitoringStation(f"{name}#{i}", name, float(r))
+                 for name, cut in cuts.items() for i, r in enumerate(cut.station))  # fmt: skip
+
+
+def distribution_dataset(dataset: xr.Dataset, first: int) -> xr.Dataset:
+    """The load variables of the stations from `first` on, over a flat ``cut`` dimension.
+
+    Components have different numbers of sections, so the cuts of all of them lie along
+    one dimension, each with its component (``cut_component``) and station along that
+    component's r.a (``cut_station_m``, m from its root), component by component from root
+    to tip.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        A gust or turbulence Dataset with station loads (the ``load_*`` variables).
+    first : int
+        Index along ``station`` of the first section station (`section_stations`).
+
+    Returns
+    -------
+    xarray.Dataset
+        Every ``load_*`` variable but ``load_psd``, ``station`` renamed ``cut``.
+    """
+    part = dataset.isel(station=slice(first, None))
+    # Not the spectra (omega × cut × load: 51 MB on the twin-jet); loads.nc has the stations'.
+    kept = [n for n in part.data_vars if str(n).startswith("load_") and n != "load_psd"]
+    out = (
+        part[kept]
+        .drop_vars("station")
+        .rename(
+            {"station": "cut", "station_component": "cut_component", "station_m": "cut_station_m"}
+        )
+    )
+    out["cut_station_m"].attrs = {"units": "m", "meaning": "along cut_component's r.a from root"}
+    attrs = dict(dataset.attrs)
+    attrs["layout"] = ("cut: every section of every beam, root to tip, component by component "
+                       "(cut_component, cut_station_m); docs/loads.md")  # fmt: skip
+    out.attrs = attrs
+    return out
 
 
 def _run_loads(args: argparse.Namespace) -> int:
     # The model file alone (no structure yet) says whether every station exists.
-    stations = resolve_stations(load_model(args.model), args.station)
+    stations = stations_of(args)
+    assert stations is not None  # loads has no --loads switch: always stations
     model = load_flight_model(args)
+    cuts = section_stations(model) if args.out else ()
+    if args.turbulence:
+        return _run_turbulence_loads(args, model, stations, cuts)
     samples = int(np.floor(args.time / args.dt + 0.5)) + 1
-    # The gust's arrays, and load_incremental and load_total (5 loads per station).
-    needed = gust_memory(model, samples) + 8.0 * samples * 2 * 5 * len(stations)
-    check_memory(needed, "--time/--dt", f"{samples} samples, {len(stations)} stations")
+    count = len(stations) + len(cuts)
+    needed = gust_memory(model, samples) + _LOAD_BYTES * samples * len(STATION_LOADS) * count
+    what = f"{samples} samples, {len(stations)} stations"
+    if cuts:
+        what += f" and {len(cuts)} sections (--out)"
+    check_memory(needed, "--time/--dt", what)
     gust, description = _gust_of(args, model)
     result, linear, gain = _linear_case(args, model)
     times = args.dt * np.arange(samples)
     attrs = _case_attrs(args, model, description)
-    dataset = fly_gust(model, result, linear, gust, times, gain=gain, attrs=attrs,
-                       stations=stations)  # fmt: skip
+    every = (*stations, *cuts)
+    flown = fly_gust(model, result, linear, gust, times, gain=gain, attrs=attrs,
+                     stations=every)  # fmt: skip
+    dataset = flown.isel(station=slice(0, len(stations)))
     peaks = peak_loads(dataset)
     written = None
     if args.out:
         combined = dataset.merge(peaks, combine_attrs="override")
         written = str(write_netcdf(combined, Path(args.out) / LOADS_FILE))
+        write_netcdf(distribution_dataset(flown, len(stations)),
+                     Path(args.out) / DISTRIBUTIONS_FILE)  # fmt: skip
     if args.json:
         document = {"gust": description, "control": dataset.attrs["control"],
-                    "stations": peak_document(peaks), "out": written}  # fmt: skip
+                    "stations": peak_document(peaks), "out": written,
+                    "distributions": _distributions_path(args)}  # fmt: skip
         print(json.dumps(document, indent=2))
         return 0
     print(f"{description}; {dataset.attrs['control']}")
     print(peak_table(peaks))
     if written:
-        print(f"station loads and their peaks written to {written}")
+        print(f"station loads and their peaks written to {written}, the loads along every "
+              f"beam to {_distributions_path(args)}")  # fmt: skip
     return 0
 
 
-def peak_document(peaks: xr.Dataset) -> list[dict[str, Any]]:
-    """The peaks of `flexloads.loads.peaks.peak_loads` as JSON-ready records.
-
-    Parameters
-    ----------
-    peaks : xarray.Dataset
-        Peak loads (station, load, extreme, correlated_load).
-
-    Returns
-    -------
-    list of dict
-        One record per station: ``name``, ``component``, ``station_m`` (m) and ``loads``,
-        for each load the station has: ``units`` and, for ``max`` and ``min``, ``total``,
-        ``one_g``, ``incremental`` (N or N m), ``time_s`` (s) and ``correlated`` (each
-        load's total at that instant).
-    """
-    loads = [str(v) for v in peaks["load"].values]
-    units = [str(v) for v in peaks["load_units"].values]
-    records = []
-    for i, name in enumerate(peaks["station"].values):
-        entry: dict[str, Any] = {"name": str(name)}
-        if "station_component" in peaks.coords:
-            entry["component"] = str(peaks["station_component"].values[i])
-            entry["station_m"] = float(peaks["station_m"].values[i])
-        per_load: dict[str, Any] = {}
-        for j, load in enumerate(loads):
-            times = peaks["peak_time"].values[i, j]
-            if not np.isfinite(times).all():
-                continue  # a load this component does not have
-            record: dict[str, Any] = {"units": units[j]}
-            for e, extreme in enumerate(EXTREMES):
-                correlated = peaks["correlated_load_at_peak"].values[i, j, e]
-                record[extreme] = {
-                    "total": float(peaks["peak_total"].values[i, j, e]),
-                    "one_g": float(peaks["peak_1g"].values[i, j, e]),
-                    "incremental": float(peaks["peak_incremental"].values[i, j, e]),
-                    "time_s": float(times[e]),
-                    "correlated": {
-                        other: float(correlated[k])
-                        for k, other in enumerate(loads)
-                        if math.isfinite(correlated[k])
-                    },
-                }
-            per_load[load] = record
-        entry["loads"] = per_load
-        records.append(entry)
-    return records
+def _distributions_path(args: argparse.Namespace) -> str | None:
+    return str(Path(args.out) / DISTRIBUTIONS_FILE) if args.out else None
 
 
-def peak_table(peaks: xr.Dataset) -> str:
-    """The peaks as a table, two lines (max, min) per station and load it has.
-
-    Parameters
-    ----------
-    peaks : xarray.Dataset
-        Peak loads (`flexloads.loads.peaks.peak_loads`).
-
-    Returns
-    -------
-    str
-        The table: station, load, extreme, 1-g, incremental and total (N or N m, the unit
-        column), time (s).
-    """
-    lines = [
-        f"{'station':<24} {'load':<16} {'':3} {'1-g':>12} {'incremental':>12} "
-        f"{'total':>12} {'time (s)':>9}  unit"
-    ]
-    for record in peak_document(peaks):
-        for load, entry in record["loads"].items():
-            for extreme in EXTREMES:
-                peak = entry[extreme]
-                lines.append(
-                    f"{record['name']:<24} {load:<16} {extreme:3} {peak['one_g']:>12.5g} "
-                    f"{peak['incremental']:>12.5g} {peak['total']:>12.5g} "
-                    f"{peak['time_s']:>9.4f}  {entry['units']}"
-                )
-    return "\n".join(lines)
+def _run_turbulence_loads(
+    args: argparse.Namespace,
+    model: FlightModel,
+    stations: tuple[MonitoringStation, ...],
+    cuts: tuple[MonitoringStation, ...],
+) -> int:
+    intensity = args.intensity
+    if intensity is None:
+        intensity = continuous_turbulence_intensity(
+            args.altitude, 1.0 if args.fg is None else args.fg
+        )
+    result, linear, gain = _linear_case(args, model)
+    direction: Literal["vertical", "lateral"] = "lateral" if args.lateral else "vertical"
+    description = f"{direction} von Kármán turbulence, U_sigma {intensity:.3f} m/s TAS"
+    analysed = turbulence_dataset(model, result, linear, intensity, gain=gain,
+                                  direction=direction,
+                                  attrs=_case_attrs(args, model, description),
+                                  stations=(*stations, *cuts))  # fmt: skip
+    dataset = analysed.isel(station=slice(0, len(stations)))
+    written = None
+    if args.out:
+        written = str(write_netcdf(dataset, Path(args.out) / LOADS_FILE))
+        write_netcdf(distribution_dataset(analysed, len(stations)),
+                     Path(args.out) / DISTRIBUTIONS_FILE)  # fmt: skip
+    if args.json:
+        document = {"case": description, "control": dataset.attrs["control"],
+                    "intensity_m_s": intensity, "stations": design_document(dataset),
+                    "out": written, "distributions": _distributions_path(args)}  # fmt: skip
+        print(json.dumps(document, indent=2))
+        return 0
+    print(f"{description}; {dataset.attrs['control']}")
+    print(design_table(dataset))
+    if written:
+        print(f"station loads written to {written}, the loads along every beam to "
+              f"{_distributions_path(args)}")  # fmt: skip
+    return 0

@@ -17,15 +17,23 @@ from flexloads.cli.common import (
     GUST_GRADIENT,
     INTENSITY,
     SIMULATED_TIME,
+    STATION_LOADS_COST,
     TIME_STEP,
     add_flight_condition,
     add_lqr_arguments,
     add_model_argument,
+    add_station_argument,
     check_memory,
     check_output_folder,
+    check_station_specs,
+    design_document,
+    design_table,
     finite_or_none,
     load_flight_model,
     lqr_gain_of,
+    peak_document,
+    peak_table,
+    stations_of,
     trim_level_flight,
 )
 from flexloads.dynamics.eom import FlightModel
@@ -39,7 +47,9 @@ from flexloads.gust import (
     front_ahead_of,
     reference_gust_velocity,
 )
+from flexloads.loads.peaks import peak_loads
 from flexloads.model import ModelError
+from flexloads.outputs import STATION_LOADS
 from flexloads.response import (
     METHODS,
     control_limit_report,
@@ -69,7 +79,8 @@ def register(sub: Any) -> None:
         "paper's 5 m/s over 4 s by default, or CS-25.341(a)'s design gust). Prints the peak "
         "responses about the trim, the tip motions and the control deflections and rates "
         "against their limits (--json: one JSON document); with --out, writes the time "
-        "histories to FOLDER/gust_response.nc.",
+        "histories to FOLDER/gust_response.nc. With --loads or --station, also the loads at "
+        "monitoring stations and their peaks (as flexloads loads).",
     )
     add_model_argument(gust)
     add_gust_arguments(gust)
@@ -82,6 +93,7 @@ def register(sub: Any) -> None:
         "procedure, or the nonlinear equations",
     )
     add_time_arguments(gust)
+    add_loads_arguments(gust)
     gust.add_argument("--json", action="store_true", help="print one JSON document")
     gust.add_argument(
         "--out",
@@ -96,7 +108,8 @@ def register(sub: Any) -> None:
         description="Trim and linearize the aircraft, then its frequency-domain response to "
         "von Kármán turbulence (CS-25.341(b)). Prints A-bar, N0 and U_sigma*A-bar of every "
         "output (--json: one JSON document); with --out, writes the spectra to "
-        "FOLDER/turbulence_response.nc.",
+        "FOLDER/turbulence_response.nc. With --loads or --station, also the loads at "
+        "monitoring stations: 1-g, A-bar, N0 and the design loads 1-g ± U_sigma*A-bar.",
     )
     add_model_argument(turbulence)
     turbulence.add_argument("--lateral", action="store_true", help="lateral turbulence")
@@ -107,6 +120,7 @@ def register(sub: Any) -> None:
                             help=f"U_sigma, m/s TAS, in {INTENSITY.text} (default: CS-25's "
                             "at the altitude × F_g)")  # fmt: skip
     _add_case_arguments(turbulence)
+    add_loads_arguments(turbulence)
     turbulence.add_argument("--json", action="store_true", help="print one JSON document")
     turbulence.add_argument("--out", metavar="FOLDER",
                             help="write FOLDER/turbulence_response.nc (the folder is made if "
@@ -141,6 +155,24 @@ def add_gust_arguments(parser: argparse.ArgumentParser) -> None:
                         f"{FLIGHT_PROFILE_FACTOR.text} (default 1)")  # fmt: skip
 
 
+def add_loads_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--loads`` and ``--station`` of ``gust`` and ``turbulence`` (`stations_of` reads them).
+
+    Station loads are off by default: their rows cost a second linearization of sorts
+    (`STATION_LOADS_COST`), which a case that asks for motions only should not pay.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The ``gust`` or ``turbulence`` parser.
+    """
+    parser.add_argument("--loads", action="store_true",
+                        help="also the loads at the default monitoring stations and the model "
+                        f"file's (off by default: {STATION_LOADS_COST})")  # fmt: skip
+    add_station_argument(parser, "implies --loads; default with --loads: the defaults and "
+                         "the model file's")  # fmt: skip
+
+
 def add_time_arguments(parser: argparse.ArgumentParser) -> None:
     """``--time`` and ``--dt`` of a time-domain response (checked by `_check_gust`).
 
@@ -166,6 +198,7 @@ def _check_gust(args: argparse.Namespace) -> None:
         raise ModelError("command line", "--fg", "is only used with --cs25")
     if args.out is not None:
         check_output_folder(args.out)
+    check_station_specs(getattr(args, "station", None))
 
 
 def _check_turbulence(args: argparse.Namespace) -> None:
@@ -173,6 +206,7 @@ def _check_turbulence(args: argparse.Namespace) -> None:
         raise ModelError("command line", "--fg", "is not used with --intensity")
     if args.out is not None:
         check_output_folder(args.out)
+    check_station_specs(args.station)
 
 
 def _add_case_arguments(parser: argparse.ArgumentParser) -> None:
@@ -249,10 +283,16 @@ def _gust_of(args: argparse.Namespace, model: FlightModel) -> tuple[OneMinusCosi
 
 
 def _run_gust(args: argparse.Namespace) -> int:
+    stations = stations_of(args)  # the model file alone: bad stations before any work
     model = load_flight_model(args)
     samples = int(np.floor(args.time / args.dt + 0.5)) + 1
-    check_memory(gust_memory(model, samples), "--time/--dt",
-                 f"{samples} samples of {12 + 2 * model.n_elastic} states")  # fmt: skip
+    needed = gust_memory(model, samples)
+    what = f"{samples} samples of {12 + 2 * model.n_elastic} states"
+    if stations:
+        # The output history, load_incremental, load_total and the file's copy, float64.
+        needed += 8.0 * 4 * samples * len(STATION_LOADS) * len(stations)
+        what += f" and {len(stations)} stations"
+    check_memory(needed, "--time/--dt", what)
     if args.method == "paper" and args.lateral:
         raise ModelError("command line", "--lateral", "use --method direct or nonlinear")
     gust, description = _gust_of(args, model)
@@ -260,7 +300,8 @@ def _run_gust(args: argparse.Namespace) -> int:
     times = args.dt * np.arange(samples)
     attrs = _case_attrs(args, model, description)
     dataset = fly_gust(model, result, linear, gust, times, method=args.method, gain=gain,
-                       attrs=attrs)  # fmt: skip
+                       attrs=attrs, stations=stations)  # fmt: skip
+    peaks = None if stations is None else peak_loads(dataset)
     summary = peak_responses(dataset)
     limits = control_limit_report(model.aircraft, dataset, result.values)
     closed = linear.A if gain is None else linear.A - linear.B @ gain
@@ -273,6 +314,8 @@ def _run_gust(args: argparse.Namespace) -> int:
         document = {"gust": description, "method": args.method, **summary,
                     "control_limits": limits, "stable": not growing.size,
                     "out": written}  # fmt: skip
+        if peaks is not None:
+            document["stations"] = peak_document(peaks)
         print(json.dumps(document, indent=2))
         return 0
     print(f"{description}; {args.method} method, {dataset.attrs['control']}")
@@ -293,12 +336,16 @@ def _run_gust(args: argparse.Namespace) -> int:
                       f"{entry['total_peak_deg']:.3f} of ±{entry['limit_deg']:g}")  # fmt: skip
         rate = f"rate {entry['peak_rate_deg_s']:.3f} deg/s of ±{entry['rate_limit_deg_s']:g}"
         print(f"  {name:<9} {deflection}, {rate}{flag}")
+    if peaks is not None:
+        print("peak loads at the monitoring stations (docs/loads.md):")
+        print(peak_table(peaks))
     if written:
         print(f"time histories written to {written}")
     return 0
 
 
 def _run_turbulence(args: argparse.Namespace) -> int:
+    stations = stations_of(args)  # the model file alone: bad stations before any work
     model = load_flight_model(args)
     intensity = args.intensity
     if intensity is None:
@@ -310,7 +357,8 @@ def _run_turbulence(args: argparse.Namespace) -> int:
     description = f"{direction} von Kármán turbulence, U_sigma {intensity:.3f} m/s TAS"
     dataset = turbulence_dataset(model, result, linear, intensity, gain=gain,
                                  direction=direction,
-                                 attrs=_case_attrs(args, model, description))  # fmt: skip
+                                 attrs=_case_attrs(args, model, description),
+                                 stations=stations)  # fmt: skip
     written = None
     if args.out:
         written = str(write_netcdf(dataset, Path(args.out) / "turbulence_response.nc"))
@@ -325,6 +373,8 @@ def _run_turbulence(args: argparse.Namespace) -> int:
     if args.json:
         document = {"case": description, "control": dataset.attrs["control"],
                     "intensity_m_s": intensity, "outputs": rows, "out": written}  # fmt: skip
+        if stations is not None:
+            document["stations"] = design_document(dataset)
         print(json.dumps(document, indent=2))
         return 0
     print(f"{description}; {dataset.attrs['control']}")
@@ -337,6 +387,9 @@ def _run_turbulence(args: argparse.Namespace) -> int:
     if not all(row["N0_converged"] for row in rows):
         print(f"?: more than {N0_TAIL_LIMIT:.0%} of the integral of ω²Φ lies in the top octave "
               "of the grid: that N0 is not converged")  # fmt: skip
+    if stations is not None:
+        print("design loads at the monitoring stations, 1-g ± U_sigma*A-bar (docs/loads.md):")
+        print(design_table(dataset))
     if written:
         print(f"spectra written to {written}")
     return 0
