@@ -16,6 +16,7 @@ import signal
 import sys
 from collections.abc import Sequence
 
+import flexloads.cli.run_commands as run_commands
 from flexloads import __version__, interrupts
 from flexloads.cli import flight_commands, loads_commands, response_commands, structure_commands
 from flexloads.cli.common import DEFAULT_MODEL, EXIT_BAD_INPUT, CommandParser, check_options
@@ -45,6 +46,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", parser_class=CommandParser)
     for group in (structure_commands, flight_commands, response_commands, loads_commands):
         group.register(sub)
+    run_commands.register(sub)  # flexloads run: a study file (flexloads.study)
     return parser
 
 

@@ -1,0 +1,1 @@
+"""Bundled study files (docs/studies.md): ``paper_study.toml``, the paper's Sec. IV example."""

@@ -1,0 +1,524 @@
+"""Running a study: each case to a Dataset, the study to one results file.
+
+`run_case` is one case from trimmed state to Dataset; `run_study` runs every case, sharing
+the flight model, trim and linearization between cases of the same e.a offset and flight
+condition (computed once), and `study_dataset` gathers the cases into one Dataset with
+the study's provenance (docs/studies.md, "The results file"). `write_results` writes it
+atomically, `open_results` reads it back.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from flexloads import __version__
+from flexloads.atmosphere import isa
+from flexloads.control.lqr import lqr_gain, lqr_weights
+from flexloads.dynamics.eom import FlightModel, build_flight_model
+from flexloads.dynamics.linearize import LinearModel, linearize
+from flexloads.dynamics.trim import TrimCondition, TrimResult, trim
+from flexloads.gust import (
+    OneMinusCosineGust,
+    continuous_turbulence_intensity,
+    design_gust_velocity,
+    front_ahead_of,
+    reference_gust_velocity,
+)
+from flexloads.model import ModelError
+from flexloads.model.variants import with_elastic_axis_offset
+from flexloads.outputs import STATION_LOADS, station_load_outputs
+from flexloads.response import fly_gust, turbulence_dataset
+from flexloads.results import station_coordinates, write_netcdf
+from flexloads.structure import StructureError, build_structure
+from flexloads.study.schema import Case, StudyFile
+
+Progress = Callable[[int, int, str, str], None]
+# Separates a case's name from a variable's in the prefixed layout (case names hold no "__"
+# at their end only by chance, so the separator is doubled: NAME_PATTERN allows single "_").
+SEPARATOR = "__"
+TRIM_VARIABLES = {"pitch": "deg", "elevator": "deg", "throttle": "1", "bank": "deg",
+                  "aileron": "deg", "rudder": "deg", "flight_path": "deg"}  # fmt: skip
+
+
+@dataclass
+class Shared:
+    """Flight models, trims and linearizations computed once per variant and condition.
+
+    Attributes
+    ----------
+    models : dict
+        ``ea_offset`` (m, or None) to its `FlightModel`.
+    trims : dict
+        ``(ea_offset, airspeed, altitude)`` to its `TrimResult`.
+    linears : dict
+        The same keys to the `LinearModel` about that trim.
+    """
+
+    models: dict[float | None, FlightModel] = field(default_factory=dict)
+    trims: dict[tuple, TrimResult] = field(default_factory=dict)
+    linears: dict[tuple, LinearModel] = field(default_factory=dict)
+
+
+def _flight_model(study: StudyFile, case: Case, shared: Shared) -> FlightModel:
+    if case.ea_offset not in shared.models:
+        aircraft = study.aircraft
+        if case.ea_offset is not None:
+            aircraft = with_elastic_axis_offset(aircraft, case.ea_offset)  # checked on load
+        try:
+            structure = build_structure(aircraft)
+        except StructureError as exc:
+            raise ModelError(str(study.model_path), exc.field, exc.problem) from None
+        if all(c.strips is None for c in aircraft.components):
+            raise ModelError(str(study.model_path), "components", "no component has strips")
+        shared.models[case.ea_offset] = build_flight_model(aircraft, structure)
+    return shared.models[case.ea_offset]
+
+
+def run_case(
+    case: Case,
+    study: StudyFile,
+    shared: Shared | None = None,
+    stage: Callable[[str], None] | None = None,
+) -> xr.Dataset:
+    """One case of a study, from the model to its Dataset.
+
+    Parameters
+    ----------
+    case : Case
+        The case (one of ``study.cases``).
+    study : StudyFile
+        The study it belongs to (model, flight condition, stations).
+    shared : Shared, optional
+        Models, trims and linearizations already computed; filled with this case's.
+    stage : callable, optional
+        Called with each stage's name (``"model"``, ``"trim"``, ``"linearize"``, the
+        case's kind) as it starts.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``trim``: the trim variables ``trim_<name>`` (deg, throttle 1) and ``load_1g``
+        (station, load). ``gust``: `flexloads.response.fly_gust`'s Dataset with the
+        monitoring stations' loads, plus the trim variables. ``turbulence``:
+        `flexloads.response.turbulence_dataset`'s, plus the trim variables. Attributes:
+        the case's description, method and control.
+
+    Raises
+    ------
+    flexloads.dynamics.trim.TrimError
+        When the condition does not trim.
+    """
+    shared = Shared() if shared is None else shared
+    report = stage or (lambda _: None)
+    airspeed, altitude = study.condition(case)
+    key = (case.ea_offset, airspeed, altitude)
+    report("model")
+    model = _flight_model(study, case, shared)
+    if key not in shared.trims:
+        report("trim")
+        shared.trims[key] = trim(model, TrimCondition(airspeed=airspeed, altitude=altitude))
+    result = shared.trims[key]
+    if key not in shared.linears:
+        report("linearize")
+        shared.linears[key] = linearize(model, result)
+    linear = shared.linears[key]
+    stations = study.stations[case.name]
+    gain = None
+    if case.controller.lqr:
+        Q, R = lqr_weights(linear.state_size, case.controller.q_rigid, case.controller.r)
+        gain = lqr_gain(linear.A, linear.B, Q, R)
+    attrs = {"model": model.aircraft.name, "airspeed_m_s": airspeed, "altitude_m": altitude}
+    if case.ea_offset is not None:
+        attrs["ea_offset_m"] = case.ea_offset
+    report(case.kind)
+    if case.kind == "gust":
+        gust, description = gust_of(case, model, airspeed, altitude)
+        samples = int(np.floor(case.time / case.dt + 0.5)) + 1
+        times = case.dt * np.arange(samples)
+        dataset = fly_gust(model, result, linear, gust, times, method=case.method, gain=gain,
+                           attrs=attrs | {"case": description}, stations=stations)  # fmt: skip
+    elif case.kind == "turbulence":
+        settings = case.turbulence
+        intensity = settings.intensity
+        if intensity is None:
+            fg = 1.0 if settings.fg is None else settings.fg
+            intensity = continuous_turbulence_intensity(altitude, fg)
+        description = f"{settings.direction} von Kármán turbulence, U_sigma {intensity:.3f} m/s TAS"
+        dataset = turbulence_dataset(model, result, linear, intensity, gain=gain,
+                                     direction=settings.direction,
+                                     attrs=attrs | {"case": description},
+                                     stations=stations)  # fmt: skip
+    else:
+        monitored = station_load_outputs(model, result, linear, stations)
+        units = "N or N m, by load (the units coordinate)"
+        dataset = xr.Dataset(
+            {"load_1g": (("station", "load"), monitored.one_g,
+                         {"units": units, "description": "trim loads by SFM (docs/loads.md)"})},
+            coords=station_coordinates(monitored.stations, STATION_LOADS, monitored.units),
+            attrs=attrs | {"case": "trim in steady level flight",
+                           "control": "LQR" if gain is not None else "open loop"},
+        )  # fmt: skip
+    for name, unit in TRIM_VARIABLES.items():
+        if name in result.values:
+            dataset[f"trim_{name}"] = ((), float(result.values[name]),
+                                       {"units": unit, "long_name": f"trim {name}"})  # fmt: skip
+    dataset["trim_residual"] = ((), float(result.residual), {"units": "1"})
+    return dataset
+
+
+def gust_of(
+    case: Case, model: FlightModel, airspeed: float, altitude: float
+) -> tuple[OneMinusCosineGust, str]:
+    """A gust case's gust field, its front ahead of the aircraft, and its description.
+
+    Parameters
+    ----------
+    case : Case
+        A ``gust`` case.
+    model : FlightModel
+        The flight model (its strips place the gust front).
+    airspeed : float
+        True airspeed (m/s).
+    altitude : float
+        ISA altitude (m), for CS-25's design gust in EAS.
+
+    Returns
+    -------
+    gust : OneMinusCosineGust
+        The field: the amplitude and gradient given, one lasting ``duration`` s at the
+        airspeed (4 s when neither is given), or CS-25.341(a)'s U_ds (EAS, turned to TAS).
+    description : str
+        One line on it.
+    """
+    settings = case.gust
+    front = front_ahead_of(model.strips.position)
+    direction: Literal["vertical", "lateral"] = settings.direction
+    if settings.cs25:
+        assert settings.gradient is not None  # the schema asks for it
+        fg = 1.0 if settings.fg is None else settings.fg
+        eas = design_gust_velocity(reference_gust_velocity(altitude), fg, settings.gradient)
+        tas = isa(altitude).true_airspeed(eas)
+        gust = OneMinusCosineGust(tas, settings.gradient, front=front, direction=direction)
+        return gust, (f"CS-25 design gust, U_ds {eas:.3f} m/s EAS ({tas:.3f} TAS), "
+                      f"H {settings.gradient:g} m")  # fmt: skip
+    if settings.gradient is not None:
+        gust = OneMinusCosineGust(settings.amplitude, settings.gradient, front=front,
+                                  direction=direction)  # fmt: skip
+    else:
+        duration = 4.0 if settings.duration is None else settings.duration
+        gust = OneMinusCosineGust.lasting(settings.amplitude, duration, airspeed, front=front,
+                                          direction=direction)  # fmt: skip
+    return gust, (f"{direction} 1-cosine gust {settings.amplitude:g} m/s, "
+                  f"gradient {gust.gradient:g} m")  # fmt: skip
+
+
+def run_study(study: StudyFile, progress: Progress | None = None) -> xr.Dataset:
+    """Run every case of a study and gather them (`study_dataset`).
+
+    Parameters
+    ----------
+    study : StudyFile
+        The validated study (`flexloads.study.load_study`).
+    progress : callable, optional
+        ``progress(i, n, case_name, stage)`` as each stage of case i (from 1) of n starts,
+        and with stage ``"done"`` when it ends.
+
+    Returns
+    -------
+    xarray.Dataset
+        The results (`study_dataset`).
+    """
+    shared = Shared()
+    results: dict[str, xr.Dataset] = {}
+    n = len(study.cases)
+    for i, case in enumerate(study.cases, start=1):
+
+        def stage(name: str, i: int = i, case: Case = case) -> None:
+            if progress is not None:
+                progress(i, n, case.name, name)
+
+        results[case.name] = run_case(case, study, shared, stage)
+        stage("done")
+    return study_dataset(study, results)
+
+
+def _flat(prefix: str, value: Any, out: dict[str, Any]) -> None:
+    # Settings as netCDF attributes: numbers, strings, bools as 0/1, tuples as arrays.
+    if isinstance(value, dict):
+        for key, item in value.items():
+            _flat(f"{prefix}_{key}" if prefix else key, item, out)
+    elif value is None:
+        return
+    elif isinstance(value, bool):
+        out[prefix] = int(value)
+    elif isinstance(value, list | tuple):
+        if all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
+            out[prefix] = np.asarray(value, dtype=float)
+        else:
+            out[prefix] = ",".join(str(v) for v in value)
+    else:
+        out[prefix] = value
+
+
+def case_settings(case: Case, study: StudyFile) -> dict[str, Any]:
+    """Every setting of a case, flat, as a program reads it back from the results file.
+
+    Parameters
+    ----------
+    case : Case
+        The case.
+    study : StudyFile
+        Its study (the flight condition a case without its own takes).
+
+    Returns
+    -------
+    dict
+        ``kind``, ``airspeed`` (m/s TAS), ``altitude`` (m), ``ea_offset`` (m, where
+        given), ``controller_lqr`` (0/1), ``controller_q_rigid``, ``controller_r``, and by
+        kind ``method``, ``time``, ``dt`` (s), ``gust_*`` or ``turbulence_*``; a key left
+        at None is absent.
+    """
+    data = case.model_dump(mode="python")
+    data.pop("name")
+    data["airspeed"], data["altitude"] = study.condition(case)
+    if case.kind != "gust":
+        for key in ("gust", "method", "time", "dt"):
+            data.pop(key)
+    if case.kind != "turbulence":
+        data.pop("turbulence")
+    out: dict[str, Any] = {}
+    _flat("", data, out)
+    return out
+
+
+def _stackable(datasets: list[xr.Dataset]) -> bool:
+    # One case dimension when every case has the same variables on the same dimensions
+    # and the same coordinates apart from time (times may differ in length: same step).
+    first = datasets[0]
+    for other in datasets[1:]:
+        if set(first.data_vars) != set(other.data_vars):
+            return False
+        if any(first[v].dims != other[v].dims for v in first.data_vars):
+            return False
+        for name in set(first.coords) | set(other.coords):
+            if name == "time":
+                continue
+            if name not in first.coords or name not in other.coords:
+                return False
+            if not first[name].equals(other[name]):
+                return False
+        if "time" in first.dims:
+            a, b = first.time.values, other.time.values
+            short = min(a.size, b.size)
+            if not np.array_equal(a[:short], b[:short]):
+                return False
+    return True
+
+
+def study_dataset(study: StudyFile, results: dict[str, xr.Dataset]) -> xr.Dataset:
+    """One Dataset of a study's cases, with its provenance.
+
+    Parameters
+    ----------
+    study : StudyFile
+        The study.
+    results : dict of str to xarray.Dataset
+        Each case's Dataset (`run_case`), by case name, in the study's order.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``layout = "case"``: when every case has the same variables on the same
+        dimensions and coordinates (times of the same step, of any length), they are
+        stacked along a ``case`` dimension, NaN past the end of a shorter case's time.
+        ``layout = "prefixed"``: otherwise every variable, dimension and coordinate of a
+        case is named ``<case>__<name>``. Attributes: ``Conventions``, ``title``,
+        ``history``, ``flexloads_version``, ``study_name``, ``study_file`` (its text),
+        ``model_file`` (the model's text), ``model_sha256``, ``cases`` (comma-separated),
+        ``settings_json`` (every case's settings as JSON) and each setting as
+        ``<case>__<key>`` (`case_settings`), with ``<case>__description``,
+        ``<case>__control`` and ``<case>__method`` from the case's own Dataset.
+    """
+    names = list(results)
+    datasets = [results[name] for name in names]
+    attrs: dict[str, Any] = {}
+    settings = {}
+    for case in study.cases:
+        if case.name not in results:
+            continue
+        one = case_settings(case, study)
+        settings[case.name] = {k: (v.tolist() if isinstance(v, np.ndarray) else v)
+                               for k, v in one.items()}  # fmt: skip
+        for key, value in one.items():
+            attrs[f"{case.name}{SEPARATOR}{key}"] = value
+        own = results[case.name].attrs
+        for key, target in (("case", "description"), ("control", "control"),
+                            ("method", "method")):  # fmt: skip
+            if key in own:
+                attrs[f"{case.name}{SEPARATOR}{target}"] = str(own[key])
+    bare = [d.drop_attrs(deep=False) for d in datasets]
+    if _stackable(bare):
+        combined = xr.concat(bare, dim=pd.Index(names, name="case"), join="outer",
+                             data_vars="all", coords="minimal", compat="equals",
+                             combine_attrs="drop")  # fmt: skip
+        layout = "case"
+    else:
+        parts = []
+        for name, data in zip(names, bare, strict=True):
+            renames = {k: f"{name}{SEPARATOR}{k}" for k in (*data.variables, *data.dims)}
+            parts.append(data.rename(renames))
+        combined = xr.merge(parts, compat="no_conflicts", combine_attrs="drop")
+        layout = "prefixed"
+    now = datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
+    combined.attrs = {
+        "Conventions": "CF-1.8",
+        "title": f"flexloads study {study.name}",
+        "history": f"{now} flexloads {__version__}: flexloads run {study.source}",
+        "source": f"flexloads {__version__}",
+        "flexloads_version": __version__,
+        "layout": layout,
+        "study_name": study.name,
+        "study_description": study.study.description,
+        "study_file": study.text,
+        "study_source": study.source,
+        "model_name": study.aircraft.name,
+        "model_path": str(study.model_path),
+        "model_file": study.model_text,
+        "model_sha256": study.model_sha256,
+        "cases": ",".join(names),
+        "settings_json": json.dumps(settings),
+        **attrs,
+    }
+    return combined
+
+
+def write_results(dataset: xr.Dataset, folder: str | Path) -> Path:
+    """Write a study's Dataset to ``FOLDER/<study name>.nc``, atomically.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        `study_dataset`'s result.
+    folder : str or Path
+        The folder (made if missing).
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    return write_netcdf(dataset, folder / f"{dataset.attrs['study_name']}.nc")
+
+
+def open_results(path: str | Path) -> xr.Dataset:
+    """Read a study's results file back, fully in memory (the file is closed).
+
+    Parameters
+    ----------
+    path : str or Path
+        A file `write_results` wrote.
+
+    Returns
+    -------
+    xarray.Dataset
+        Its Dataset; ``settings(dataset)`` gives each case's settings.
+    """
+    with xr.open_dataset(path, engine="scipy") as opened:
+        return opened.load()
+
+
+def settings(dataset: xr.Dataset) -> dict[str, dict[str, Any]]:
+    """Each case's settings (`case_settings`) as stored in a results Dataset.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        A study's results.
+
+    Returns
+    -------
+    dict of str to dict
+        Case name to its settings.
+    """
+    return json.loads(dataset.attrs["settings_json"])
+
+
+def case_view(dataset: xr.Dataset, name: str) -> xr.Dataset:
+    """One case of a results Dataset, in either layout, with its own variable names.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        A study's results.
+    name : str
+        A case's name.
+
+    Returns
+    -------
+    xarray.Dataset
+        That case's variables; in the ``case`` layout, times past its own end dropped.
+    """
+    if dataset.attrs.get("layout") == "case":
+        one = dataset.sel(case=name, drop=True)
+        if "time" in one.dims:
+            end = float(settings(dataset)[name].get("time", math.inf))
+            one = one.sel(time=one.time <= end * (1 + 1e-12))
+        return one
+    prefix = f"{name}{SEPARATOR}"
+    kept = [k for k in dataset.variables if str(k).startswith(prefix)]
+    one = dataset[kept]
+    return one.rename({k: str(k)[len(prefix) :] for k in (*one.variables, *one.dims)})
+
+
+def summary(dataset: xr.Dataset) -> list[dict[str, Any]]:
+    """Per case: trim pitch, elevator and throttle, peak wing-root bending, tip deflection.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        A study's results.
+
+    Returns
+    -------
+    list of dict
+        ``case``, ``kind``, ``pitch_deg``, ``elevator_deg``, ``throttle``,
+        ``wing_root_bending_Nm`` (the largest |total| bending at the first ``*wing@root``
+        station over time; the 1-g value for a trim case; NaN without one) and
+        ``tip_deflection_m`` (the largest |incremental| tip deflection of the first
+        component named ``*wing``; NaN for a trim or turbulence case).
+    """
+    rows = []
+    every = settings(dataset)
+    for name in dataset.attrs["cases"].split(","):
+        one = case_view(dataset, name)
+        row: dict[str, Any] = {"case": name, "kind": every[name]["kind"]}
+        for key, var in (("pitch_deg", "trim_pitch"), ("elevator_deg", "trim_elevator"),
+                         ("throttle", "trim_throttle")):  # fmt: skip
+            row[key] = float(one[var]) if var in one else math.nan
+        row["wing_root_bending_Nm"] = math.nan
+        row["tip_deflection_m"] = math.nan
+        if "station" in one.coords:
+            roots = [str(s) for s in one.station.values if str(s).endswith("wing@root")]
+            source = "load_total" if "load_total" in one else "load_1g"
+            if roots and source in one:
+                values = one[source].sel(station=roots[0], load="bending")
+                row["wing_root_bending_Nm"] = float(np.nanmax(np.abs(values.values)))
+        if "tip_deflection" in one and "component" in one.coords:
+            wings = [str(c) for c in one.component.values if str(c).endswith("wing")]
+            if wings:
+                values = one["tip_deflection"].sel(component=wings[0]).values
+                row["tip_deflection_m"] = float(np.nanmax(np.abs(values)))
+        rows.append(row)
+    return rows

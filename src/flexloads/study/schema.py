@@ -1,0 +1,339 @@
+"""The study file: a model, a flight condition and named cases, validated by pydantic.
+
+A study is TOML (docs/studies.md lists every key). Its errors are the model file's: one
+line naming the study file, the field and the problem (`flexloads.model.ModelError`, the
+same formatting through `flexloads.model.loading.validate_document`), which the command
+line turns into exit status 2. Beyond the schema, `load_study` checks what needs the model:
+that it exists, that every station and e.a offset fits it, that the flight condition trims
+below Mach 1.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from flexloads.control.lqr import PAPER_Q_RIGID, PAPER_R
+from flexloads.dynamics.trim import TrimCondition
+from flexloads.gust import GRADIENT_RANGE
+from flexloads.loads.stations import MonitoringStation, resolve_stations
+from flexloads.model import ModelError, bundled_models, load_model
+from flexloads.model.loading import read_toml, resolve_model_path, validate_document
+from flexloads.model.schema import Aircraft
+from flexloads.model.variants import with_elastic_axis_offset
+
+# The command line's ranges (flexloads.cli.common: AIRSPEED, ALTITUDE, EA_OFFSET,
+# GUST_AMPLITUDE, GUST_GRADIENT, GUST_DURATION, FLIGHT_PROFILE_FACTOR, INTENSITY,
+# SIMULATED_TIME, TIME_STEP, LQR_WEIGHT), repeated here because the library cannot import
+# the command line; tests/test_study.py checks that the two agree.
+AIRSPEED = (1.0, 340.3)  # m/s TAS
+ALTITUDE = (0.0, 20000.0)  # m, the ISA model's range
+EA_OFFSET = (-5.0, 5.0)  # m
+GUST_AMPLITUDE = (-50.0, 50.0)  # m/s TAS
+GUST_GRADIENT = (5.0, 1000.0)  # m
+GUST_DURATION = (0.01, 60.0)  # s
+FLIGHT_PROFILE_FACTOR = (0.0, 1.0)  # (0, 1]
+INTENSITY = (0.0, 50.0)  # (0, 50] m/s TAS
+SIMULATED_TIME = (0.0, 600.0)  # (0, 600] s
+TIME_STEP = (1e-5, 1.0)  # s
+LQR_WEIGHT = (1e-12, 1e12)
+
+CaseKind = Literal["trim", "gust", "turbulence"]
+KINDS: tuple[str, ...] = ("trim", "gust", "turbulence")
+# A case name becomes a netCDF name (a coordinate value, or a prefix of variable names).
+NAME_PATTERN = r"^[A-Za-z][A-Za-z0-9_]{0,63}$"
+
+# A TOML number, never a boolean (a lax float takes true as 1.0) nor a string.
+Number = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+
+
+def _range(bounds: tuple[float, float], default: Any, low_open: bool = False) -> Any:
+    # A number key within its range; None stays allowed where the default is None.
+    low, high = bounds
+    bound = {"gt": low} if low_open else {"ge": low}
+    return Field(default, strict=True, allow_inf_nan=False, le=high, **bound)
+
+
+class _Table(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class Flight(_Table):
+    """The flight condition of steady level flight: airspeed and altitude."""
+
+    airspeed: float = _range(AIRSPEED, 250.0)
+    altitude: float = _range(ALTITUDE, 7620.0)
+
+
+class Controller(_Table):
+    """The LQR of Eq. (18): on or off, and its weights (the paper's by default)."""
+
+    lqr: bool = Field(True, strict=True, description="close the LQR loop (false: open loop)")
+    q_rigid: float = _range(LQR_WEIGHT, PAPER_Q_RIGID)
+    r: tuple[Number, Number, Number, Number] = Field(
+        PAPER_R, description="weights on elevator, aileron, rudder, throttle"
+    )
+
+    @field_validator("r")
+    @classmethod
+    def _r_in_range(cls, value: tuple[float, ...]) -> tuple[float, ...]:
+        low, high = LQR_WEIGHT
+        for i, v in enumerate(value):
+            if not low <= v <= high:
+                raise ValueError(f"entry {i} = {v:g} lies outside [{low:g}, {high:g}]")
+        return value
+
+
+class Gust(_Table):
+    """A 1-cosine gust: amplitude and gradient or duration, or CS-25.341(a)'s design gust."""
+
+    amplitude: float = _range(GUST_AMPLITUDE, 5.0)
+    gradient: float | None = _range(GUST_GRADIENT, None)
+    duration: float | None = _range(GUST_DURATION, None)
+    cs25: bool = Field(False, strict=True)
+    fg: float | None = _range(FLIGHT_PROFILE_FACTOR, None, low_open=True)
+    direction: Literal["vertical", "lateral"] = "vertical"
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Gust:
+        given = self.model_fields_set
+        if self.gradient is not None and self.duration is not None:
+            raise ValueError("gradient and duration: give one of them, not both")
+        if self.cs25:
+            low, high = GRADIENT_RANGE
+            if self.gradient is None:
+                raise ValueError(f"cs25: needs gradient H ({low:g} to {high:g} m)")
+            if not low <= self.gradient <= high:
+                raise ValueError(f"gradient: {self.gradient:g} m lies outside CS-25's "
+                                 f"[{low:g}, {high:g}] m")  # fmt: skip
+            if "amplitude" in given:
+                raise ValueError("amplitude: is not used with cs25 = true (U_ds is CS-25's)")
+        elif self.fg is not None:
+            raise ValueError("fg: is only used with cs25 = true")
+        return self
+
+
+class Turbulence(_Table):
+    """Continuous von Kármán turbulence (CS-25.341(b))."""
+
+    intensity: float | None = _range(INTENSITY, None, low_open=True)
+    fg: float | None = _range(FLIGHT_PROFILE_FACTOR, None, low_open=True)
+    direction: Literal["vertical", "lateral"] = "vertical"
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Turbulence:
+        if self.intensity is not None and self.fg is not None:
+            raise ValueError("fg: is not used with intensity")
+        return self
+
+
+# Keys that only some kinds read; anything else in a case of another kind is refused.
+_KIND_KEYS = {
+    "gust": {"gust", "method", "time", "dt"},
+    "turbulence": {"turbulence"},
+}
+
+
+class Case(_Table):
+    """One case of a study: its name, kind and settings (defaults: the CLI's)."""
+
+    name: str = Field(pattern=NAME_PATTERN, strict=True)
+    kind: CaseKind
+    airspeed: float | None = _range(AIRSPEED, None)
+    altitude: float | None = _range(ALTITUDE, None)
+    ea_offset: float | None = _range(EA_OFFSET, None)
+    method: Literal["direct", "paper", "nonlinear"] = "direct"
+    controller: Controller = Controller()
+    gust: Gust = Gust()
+    turbulence: Turbulence = Turbulence()
+    time: float = _range(SIMULATED_TIME, 8.0, low_open=True)
+    dt: float = _range(TIME_STEP, 0.005)
+    stations: tuple[str, ...] | None = None
+
+    @field_validator("kind", mode="before")
+    @classmethod
+    def _known_kind(cls, value: object) -> object:
+        if value == "flutter":
+            raise ValueError("flutter cases are not supported yet: run `flexloads flutter`")
+        if isinstance(value, str) and value not in KINDS:
+            raise ValueError(f"{value!r} is not a case kind (one of {', '.join(KINDS)})")
+        return value
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Case:
+        common = {"name", "kind", "airspeed", "altitude", "ea_offset", "controller", "stations"}
+        extra = self.model_fields_set - common - _KIND_KEYS.get(self.kind, set())
+        if extra:
+            raise ValueError(f"{sorted(extra)[0]}: is not used by a {self.kind} case")
+        if self.kind == "gust":
+            if not self.dt < self.time:
+                raise ValueError(f"dt: {self.dt:g} s must be below time {self.time:g} s")
+            if self.method == "paper" and self.gust.direction == "lateral":
+                raise ValueError("method: the paper's procedure is for vertical gusts")
+        return self
+
+
+class Study(_Table):
+    """A study file: a model, a default flight condition and its cases."""
+
+    name: str | None = Field(None, pattern=NAME_PATTERN, strict=True)
+    description: str = Field("", strict=True)
+    model: str = Field(strict=True, min_length=1)
+    flight: Flight = Flight()
+    case: tuple[Case, ...] = Field(min_length=1)
+
+
+@dataclass(frozen=True)
+class StudyFile:
+    """A validated study with what it was made from (immutable).
+
+    Attributes
+    ----------
+    study : Study
+        The validated document.
+    name : str
+        The study's name (its ``name`` key, else the file's stem): the results file's name.
+    source : str
+        The study file as given (named in errors).
+    text : str
+        The study file's text.
+    model_path : Path
+        The model file.
+    model_text : str
+        The model file's text.
+    aircraft : Aircraft
+        The validated model.
+    stations : dict of str to tuple of MonitoringStation
+        Each case's monitoring stations, resolved on the model.
+    """
+
+    study: Study
+    name: str
+    source: str
+    text: str
+    model_path: Path
+    model_text: str
+    aircraft: Aircraft
+    stations: dict[str, tuple[MonitoringStation, ...]]
+
+    @property
+    def model_sha256(self) -> str:
+        """The model file's SHA-256, hex digits (its text encoded as UTF-8)."""
+        return hashlib.sha256(self.model_text.encode("utf-8")).hexdigest()
+
+    @property
+    def cases(self) -> tuple[Case, ...]:
+        """The cases, in the file's order."""
+        return self.study.case
+
+    def condition(self, case: Case) -> tuple[float, float]:
+        """A case's airspeed (m/s TAS) and altitude (m): its own, else the study's."""
+        flight = self.study.flight
+        airspeed = flight.airspeed if case.airspeed is None else case.airspeed
+        altitude = flight.altitude if case.altitude is None else case.altitude
+        return airspeed, altitude
+
+
+def load_study(path: str | Path) -> StudyFile:
+    """Read and check a study file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML study file; its ``model`` is a bundled model's name or a path relative to
+        the study file's folder.
+
+    Returns
+    -------
+    StudyFile
+        The validated study, its model and its stations.
+
+    Raises
+    ------
+    ModelError
+        One line naming the study file, the field and the problem (the model file's own
+        errors name the model file).
+    """
+    source = str(path)
+    read_toml(path, source)  # a missing file or bad TOML, as one line
+    text = Path(path).read_text(encoding="utf-8")
+    return parse_study(text, source, Path(path).resolve().parent, Path(path).stem)
+
+
+def parse_study(text: str, source: str, folder: Path, default_name: str = "study") -> StudyFile:
+    """Validate a study given as TOML text.
+
+    Parameters
+    ----------
+    text : str
+        The study file's text.
+    source : str
+        Name to report in errors.
+    folder : Path
+        Folder that a relative model path is taken from.
+    default_name : str, optional
+        The study's name when it has no ``name`` key.
+
+    Returns
+    -------
+    StudyFile
+        The validated study.
+
+    Raises
+    ------
+    ModelError
+        For the first problem, as one line.
+    """
+    import tomllib
+
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ModelError(source, "", f"not valid TOML: {exc}") from None
+    study = validate_document(Study, data, source)
+    seen: set[str] = set()
+    for case in study.case:
+        if case.name in seen:
+            raise ModelError(source, f"case[{case.name}].name", "two cases have this name")
+        seen.add(case.name)
+    name = study.name or re.sub(r"\W", "_", default_name) or "study"
+    model_path = _model_path(study.model, folder, source)
+    aircraft = load_model(model_path)
+    stations: dict[str, tuple[MonitoringStation, ...]] = {}
+    for case in study.case:
+        where = f"case[{case.name}]"
+        if case.ea_offset is not None:
+            try:
+                with_elastic_axis_offset(aircraft, case.ea_offset)
+            except ValueError as exc:
+                raise ModelError(source, f"{where}.ea_offset", str(exc)) from None
+        airspeed = study.flight.airspeed if case.airspeed is None else case.airspeed
+        altitude = study.flight.altitude if case.altitude is None else case.altitude
+        try:
+            TrimCondition(airspeed=airspeed, altitude=altitude)
+        except ValueError as exc:
+            field = "flight.airspeed" if case.airspeed is None else f"{where}.airspeed"
+            raise ModelError(source, field, str(exc)) from None
+        try:
+            stations[case.name] = resolve_stations(aircraft, case.stations)
+        except ModelError as exc:
+            raise ModelError(source, f"{where}.stations", exc.problem) from None
+    return StudyFile(study, name, source, text, model_path,
+                     model_path.read_text(encoding="utf-8"), aircraft, stations)  # fmt: skip
+
+
+def _model_path(model: str, folder: Path, source: str) -> Path:
+    # A path relative to the study file first, then a bundled model's name.
+    candidate = Path(model) if Path(model).is_absolute() else folder / model
+    if candidate.is_file():
+        return candidate
+    if model in bundled_models():
+        return resolve_model_path(model)
+    known = ", ".join(bundled_models())
+    raise ModelError(source, "model", f"{model!r}: no such file (relative to the study file) "
+                     f"and not a bundled model ({known})")  # fmt: skip

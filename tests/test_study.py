@@ -1,0 +1,152 @@
+"""Study files and `flexloads run`: a study's case equals the same case from flags, bad
+study files give one line and exit 2, the results file reads back with its settings."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from flexloads.cli import common, main
+from flexloads.study import load_study, open_results, run_study, write_results
+from flexloads.study import schema as study_schema
+from flexloads.study.run import case_view, settings, summary
+
+TWO_CASES = """
+name = "two"
+model = "twinjet"
+
+[flight]
+airspeed = 250.0
+altitude = 7620.0
+
+[[case]]
+name = "gust_aft"
+kind = "gust"
+ea_offset = 0.03
+time = 1.0
+dt = 0.01
+gust = { amplitude = 5.0, gradient = 30.0 }
+
+[[case]]
+name = "trim_aft"
+kind = "trim"
+ea_offset = 0.03
+stations = ["right_wing@root"]
+"""
+
+
+def _write(folder: Path, text: str, name: str = "study.toml") -> Path:
+    path = folder / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+@pytest.fixture(scope="module")
+def two_cases(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, xr.Dataset]:
+    folder = tmp_path_factory.mktemp("study")
+    path = _write(folder, TWO_CASES)
+    return path, run_study(load_study(path))
+
+
+def test_a_study_case_equals_the_same_case_from_flags(two_cases, tmp_path: Path) -> None:
+    _, results = two_cases
+    assert main(["gust", "twinjet", "--ea-offset", "0.03", "--time", "1", "--dt", "0.01",
+                 "--gradient", "30", "--out", str(tmp_path)]) == 0  # fmt: skip
+    with xr.open_dataset(tmp_path / "gust_response.nc", engine="scipy") as flags:
+        case = case_view(results, "gust_aft")
+        compared = [v for v in flags.data_vars if flags[v].dtype.kind == "f"]
+        assert {"pitch", "elastic", "tip_deflection", "elevator"} <= set(compared)
+        for name in compared:
+            np.testing.assert_allclose(case[name].values, flags[name].values, rtol=1e-9,
+                                       atol=1e-12 * float(np.abs(flags[name]).max() + 1))  # fmt: skip
+
+
+def test_cases_of_different_shapes_are_prefixed_and_read_back(two_cases, tmp_path) -> None:
+    path, results = two_cases
+    assert results.attrs["layout"] == "prefixed"
+    written = write_results(results, tmp_path)
+    assert written == tmp_path / "two.nc"
+    back = open_results(written)
+    assert back.attrs["Conventions"].startswith("CF-")
+    assert back.attrs["study_file"] == path.read_text(encoding="utf-8")
+    assert "flexloads" in back.attrs["history"] and back.attrs["flexloads_version"]
+    model_text = Path(back.attrs["model_path"]).read_text(encoding="utf-8")
+    assert back.attrs["model_file"] == model_text
+    import hashlib
+
+    assert back.attrs["model_sha256"] == hashlib.sha256(model_text.encode()).hexdigest()
+    stored = settings(back)
+    assert stored["gust_aft"]["gust_gradient"] == 30.0
+    assert stored["gust_aft"]["dt"] == 0.01 and stored["gust_aft"]["ea_offset"] == 0.03
+    assert stored["gust_aft"]["controller_r"] == [1e5, 1e5, 1e5, 1e6]
+    assert back.attrs["gust_aft__gust_amplitude"] == 5.0
+    assert back.attrs["trim_aft__kind"] == "trim"
+    trim_case = case_view(back, "trim_aft")
+    assert list(trim_case.station.values) == ["right_wing@root"]
+    # The trim shared by both cases (same variant and condition) is the same trim.
+    assert float(trim_case.trim_pitch) == float(case_view(back, "gust_aft").trim_pitch)
+    rows = {r["case"]: r for r in summary(back)}
+    assert rows["trim_aft"]["wing_root_bending_Nm"] > 0.0
+    assert math.isnan(rows["trim_aft"]["tip_deflection_m"])
+
+
+BAD = {
+    "unknown kind": ('kind = "gust"', 'kind = "sweep"', "case[gust_aft].kind"),
+    "flutter refused": ('kind = "gust"', 'kind = "flutter"', "case[gust_aft].kind"),
+    "missing model": ('model = "twinjet"', 'model = "no_such_model.toml"', "model"),
+    "unknown key": ("dt = 0.01", "dt = 0.01\ndtt = 0.01", "case[gust_aft].dtt"),
+    "unknown station": ('"right_wing@root"', '"right_wing@tip"', "case[trim_aft].stations"),
+    "duplicate names": ('name = "trim_aft"', 'name = "gust_aft"', "case[gust_aft].name"),
+    "gust key on a trim": ('stations = ["right_wing@root"]', "time = 2.0",
+                           "case[trim_aft]"),  # fmt: skip
+    "fg without cs25": ("gradient = 30.0 }", "gradient = 30.0, fg = 0.5 }",
+                        "case[gust_aft].gust"),  # fmt: skip
+    "boolean number": ("time = 1.0", "time = true", "case[gust_aft].time"),
+}
+
+
+@pytest.mark.parametrize("edit", BAD.values(), ids=BAD.keys())
+def test_bad_study_files_give_one_line_and_exit_2(edit, tmp_path, capsys) -> None:
+    old, new, field = edit
+    assert old in TWO_CASES
+    path = _write(tmp_path, TWO_CASES.replace(old, new, 1))
+    assert main(["run", str(path), "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1, err
+    assert err.startswith(f"flexloads: {path}: {field}"), err
+    assert not list(tmp_path.glob("*.nc"))
+
+
+def test_the_study_ranges_are_the_command_lines() -> None:
+    for name in ("AIRSPEED", "ALTITUDE", "EA_OFFSET", "GUST_AMPLITUDE", "GUST_GRADIENT",
+                 "GUST_DURATION", "FLIGHT_PROFILE_FACTOR", "INTENSITY", "SIMULATED_TIME",
+                 "TIME_STEP", "LQR_WEIGHT"):  # fmt: skip
+        bounded = getattr(common, name)
+        assert getattr(study_schema, name) == (bounded.low, bounded.high), name
+
+
+def test_run_on_the_bundled_study_writes_every_case(tmp_path, capsys) -> None:
+    assert main(["run", "--out", str(tmp_path), "--time", "0.1"]) == 0
+    captured = capsys.readouterr()
+    back = open_results(tmp_path / "paper_study.nc")
+    cases = back.attrs["cases"].split(",")
+    assert len(cases) == 6 and back.attrs["layout"] == "case"
+    assert sorted({settings(back)[c]["ea_offset"] for c in cases}) == [-0.03, 0.0, 0.03]
+    assert {settings(back)[c]["method"] for c in cases} == {"paper"}
+    assert float(back.time.max()) == pytest.approx(0.1)
+    assert np.all(back.trim_residual.values < 1e-8)
+    assert "load_total" in back and "right_wing@root" in back.station.values
+    # Trims differ with the e.a position and are shared between the two gust readings.
+    pitch = back.trim_pitch.sel(case=["ea_fwd_literal", "ea_zero_literal", "ea_aft_literal"])
+    assert np.all(np.diff(pitch.values) != 0.0)
+    np.testing.assert_array_equal(back.trim_pitch.sel(case="ea_fwd_short"),
+                                  back.trim_pitch.sel(case="ea_fwd_literal"))  # fmt: skip
+    assert "[6/6] ea_aft_short: done" in captured.err
+    for case in cases:
+        assert case in captured.out
+    assert main(["run", "--out", str(tmp_path), "--time", "0.1", "--quiet"]) == 0
+    assert capsys.readouterr().err == ""
