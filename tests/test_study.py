@@ -61,8 +61,9 @@ def test_a_study_case_equals_the_same_case_from_flags(two_cases, tmp_path: Path)
         compared = [v for v in flags.data_vars if flags[v].dtype.kind == "f"]
         assert {"pitch", "elastic", "tip_deflection", "elevator"} <= set(compared)
         for name in compared:
+            scale = float(np.abs(flags[name]).max() + 1)
             np.testing.assert_allclose(case[name].values, flags[name].values, rtol=1e-9,
-                                       atol=1e-12 * float(np.abs(flags[name]).max() + 1))  # fmt: skip
+                                       atol=1e-12 * scale)  # fmt: skip
 
 
 def test_cases_of_different_shapes_are_prefixed_and_read_back(two_cases, tmp_path) -> None:
@@ -101,10 +102,8 @@ BAD = {
     "unknown key": ("dt = 0.01", "dt = 0.01\ndtt = 0.01", "case[gust_aft].dtt"),
     "unknown station": ('"right_wing@root"', '"right_wing@tip"', "case[trim_aft].stations"),
     "duplicate names": ('name = "trim_aft"', 'name = "gust_aft"', "case[gust_aft].name"),
-    "gust key on a trim": ('stations = ["right_wing@root"]', "time = 2.0",
-                           "case[trim_aft]"),  # fmt: skip
-    "fg without cs25": ("gradient = 30.0 }", "gradient = 30.0, fg = 0.5 }",
-                        "case[gust_aft].gust"),  # fmt: skip
+    "gust key on a trim": ('stations = ["right_wing@root"]', "time = 2.0", "case[trim_aft]"),
+    "fg without cs25": ("30.0 }", "30.0, fg = 0.5 }", "case[gust_aft].gust"),
     "boolean number": ("time = 1.0", "time = true", "case[gust_aft].time"),
 }
 
