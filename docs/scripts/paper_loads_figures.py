@@ -2,11 +2,12 @@
 through the paper's gust, the three e.a positions of Table 2, SFM against MDM and MAM.
 
 Run from the repository root: ``python docs/scripts/paper_loads_figures.py`` (about 50 s
-on one core). Writes docs/img/paper_loads_fig11.png (root shear increment of the right
+of one core's time). Writes docs/img/paper_loads_fig11.png (root shear increment of the right
 wing, right tail and aft fuselage by SFM, MDM and MAM, three cases) and
 docs/img/paper_loads_fig12_14.png (tip deflections and twists, root shear, bending and
 torsion of the right wing, aft fuselage and right tail), and prints the tables of
-docs/loads.md, "The paper's Figs. 11-14".
+docs/loads.md, "The paper's Figs. 11-14". With ``--refine`` (about 60 s): case 2 through
+the short gust with 2, 4 and 8 shape functions per DOF, full-order MDM against SFM.
 
 Each case: trim at 250 m/s, 7620 m; the full-order linear model (32 shape functions);
 the paper's LQR (Q = 250 I, R = diag[1e5, 1e5, 1e5, 1e6]) and procedure (zero order
@@ -29,6 +30,7 @@ moved to the e.a, T_e = T − y S (docs/loads.md, sign convention).
 
 from __future__ import annotations
 
+import sys
 import time
 from pathlib import Path
 
@@ -46,7 +48,7 @@ from flexloads.gust import OneMinusCosineGust, front_ahead_of
 from flexloads.loads import displacement_loads
 from flexloads.loads.acceleration import mode_acceleration
 from flexloads.loads.stations import resolve_stations
-from flexloads.model import load_model
+from flexloads.model import load_model, parse_model
 from flexloads.model.variants import with_elastic_axis_offset
 from flexloads.modes import solve_modes
 from flexloads.response import fly_gust
@@ -62,6 +64,7 @@ READINGS = {  # name: (gust gradient H in m, time flown in s)
     "literal": (0.5 * 250.0 * 4.0, 8.0),
     "short": (30.0, 4.0),
 }
+REFINE = (2, 4, 8)  # shape functions per DOF, for ``--refine``
 
 
 def mdm_matrices(structure, modes) -> dict:
@@ -104,9 +107,12 @@ def generalized_force_history(model, result, linear, gust, times, two, G) -> np.
     return np.array(out)
 
 
-def fly(offset: float, reading: str) -> dict:
-    """One case through one reading of the gust; root loads by every method, tip motions."""
-    aircraft = with_elastic_axis_offset(load_model("twinjet"), offset)
+def fly(offset: float, reading: str, base=None) -> dict:
+    """One case through one reading of the gust; root loads by every method, tip motions.
+
+    `base` is the aircraft before the e.a is moved (default the bundled twin-jet).
+    """
+    aircraft = with_elastic_axis_offset(base or load_model("twinjet"), offset)
     model = build_flight_model(aircraft)
     result = trim(model, TrimCondition(250.0, 7620.0))
     linear = linearize(model, result)
@@ -193,6 +199,13 @@ def report(data: dict) -> None:
                 print(f"| {case} | {c} | " + " | ".join(cells) + " |")
 
 
+def _nil(ax, title: str) -> None:
+    # The fuselage neither twists nor carries torsion in symmetric flight (round-off, 1e-11).
+    ax.text(0.5, 0.5, "nil in symmetric flight\n(round-off, below 1e-10)", ha="center",
+            va="center", transform=ax.transAxes)  # fmt: skip
+    ax.set_title(title, fontsize=9)
+
+
 def figures(data: dict) -> None:
     """Draw the two figures."""
     colours = {1: "C0", 2: "C1", 3: "C2"}
@@ -227,6 +240,9 @@ def figures(data: dict) -> None:
         panels = [("deflection", "tip deflection (m)"), ("twist", "tip twist (deg)")]
         for j, (key, title) in enumerate(panels):
             ax = axes[i, j]
+            if c == "aft_fuselage" and key == "twist":
+                _nil(ax, f"{c.replace('_', ' ')}: {title}")
+                continue
             for reading in READINGS:
                 for case in CASES:
                     r = data[reading, case]
@@ -236,6 +252,9 @@ def figures(data: dict) -> None:
             ax.set_title(f"{c.replace('_', ' ')}: {title}", fontsize=9)
         for j, k in enumerate(LOADS):
             ax = axes[i, 2 + j]
+            if c == "aft_fuselage" and k == "torsion":
+                _nil(ax, f"{c.replace('_', ' ')}: root torsion increment")
+                continue
             for reading in READINGS:
                 for case in CASES:
                     r = data[reading, case]
@@ -253,9 +272,32 @@ def figures(data: dict) -> None:
     fig.savefig(ROOT / "docs" / "img" / "paper_loads_fig12_14.png", dpi=80)
 
 
+def refinement() -> None:
+    """Case 2, short gust: full-order MDM against SFM with p shape functions per DOF."""
+    base = load_model("twinjet")
+    print("\n## case 2, short gust: peak |increment| SFM / MDM (N, N m), gap, p per DOF")
+    print("| p | " + " | ".join(f"{c} {k}" for c in COMPONENTS for k in LOADS[:2]) + " |")
+    print("|---" * 7 + "|")
+    for p in REFINE:
+        data = base.model_dump(mode="python", exclude_none=True)
+        data["shape_functions"] = {"bending": p, "torsion": p}
+        r = fly(0.0, "short", parse_model(data, "twinjet"))
+        cells = []
+        for i in range(len(COMPONENTS)):
+            for j in range(2):
+                peaks = [np.abs(r[m][:, i, j]).max() for m in ("sfm", "mdm")]
+                gap = _gap(r["mdm"][:, i, j], r["sfm"][:, i, j])
+                cells.append(f"{peaks[0]:,.0f} / {peaks[1]:,.0f} ({gap:.0%})")
+        print(f"| {p} | " + " | ".join(cells) + " |")
+
+
 def main() -> None:
-    """Fly the six cases, print the tables, draw the figures."""
+    """Fly the six cases, print the tables, draw the figures; ``--refine``: the p study."""
     start = time.perf_counter()
+    if "--refine" in sys.argv[1:]:
+        refinement()
+        print(f"\nin {time.perf_counter() - start:.0f} s")
+        return
     data = {(reading, case): fly(offset, reading) for reading in READINGS
             for case, offset in CASES.items()}  # fmt: skip
     report(data)
