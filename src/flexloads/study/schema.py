@@ -232,7 +232,20 @@ class StudyFile:
         return self.study.case
 
     def condition(self, case: Case) -> tuple[float, float]:
-        """A case's airspeed (m/s TAS) and altitude (m): its own, else the study's."""
+        """A case's flight condition: its own, else the study's ``[flight]``.
+
+        Parameters
+        ----------
+        case : Case
+            One of the study's cases.
+
+        Returns
+        -------
+        airspeed : float
+            True airspeed (m/s).
+        altitude : float
+            ISA altitude (m).
+        """
         flight = self.study.flight
         airspeed = flight.airspeed if case.airspeed is None else case.airspeed
         altitude = flight.altitude if case.altitude is None else case.altitude
