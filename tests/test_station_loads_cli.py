@@ -177,3 +177,61 @@ def test_turbulence_distributions(tmp_path: Path, capsys):
                               & (cuts["cut_station_m"].values == 0.0))[0])  # fmt: skip
     entry = document["stations"][0]["loads"]["bending"]
     assert float(cuts["load_A_bar"].sel(load="bending").values[root]) == entry["A_bar"]
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["gust", "--load-method", "mdm"], "--load-method: is only used with --loads"),
+        (["turbulence", "--load-method", "mam"], "--load-method: is only used with --loads"),
+        (["gust", "--loads", "--retained", "4"], "--retained: is only used with --load-method"),
+        (["loads", "--method", "mdm", "--retained", "4"], "--retained: is only used with --method"),
+    ],
+)
+def test_load_method_options_are_checked_before_the_model_is_read(argv, needle, capsys):
+    assert main([argv[0], "no/such/model.toml", *argv[1:]]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and needle in err
+
+
+def test_mam_retaining_more_than_the_model_has_is_refused(capsys):
+    assert main(["loads", "twinjet", "--method", "mam", "--retained", "999"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--retained: 999 is more than the model's" in err
+
+
+def test_load_methods_reach_the_dataset_and_differ_where_mdm_is_truncated(tmp_path, capsys):
+    bending = {}
+    for method in ("sfm", "mdm", "mam"):
+        out = tmp_path / method
+        argv = ["loads", "twinjet", *CASE, *STATIONS, "--method", method, "--json", "--out",
+                str(out)]  # fmt: skip
+        assert main(argv) == 0
+        document = json.loads(capsys.readouterr().out)
+        assert document["load_method"] == method
+        assert ("retained" in document) == (method == "mam")
+        ds = _read(document["out"])
+        assert ds["load_total"].attrs["method"] == method
+        cuts = _read(document["distributions"])
+        assert cuts["load_total"].attrs["method"] == method
+        entry = document["stations"][1]["loads"]["bending"]  # aft_fuselage@root
+        history = ds["load_total"].sel(station="aft_fuselage@root", load="bending").values
+        assert entry["max"]["total"] == history.max()
+        bending[method] = entry["max"]["one_g"]
+    # docs/loads.md (convergence): the aft-fuselage root bending by full-order MDM lies well
+    # above SFM's at 1 g, and MAM's static part is full-order MDM's.
+    assert bending["mdm"] > 1.3 * bending["sfm"] > 0
+    assert bending["mam"] == pytest.approx(bending["mdm"], rel=1e-9)
+
+
+def test_gust_and_turbulence_take_a_load_method(capsys):
+    argv = ["gust", "twinjet", *CASE, "--station", "aft_fuselage@root", "--json"]
+    assert main([*argv, "--load-method", "mdm"]) == 0
+    mdm = json.loads(capsys.readouterr().out)["stations"][0]["loads"]["bending"]
+    assert main(argv) == 0
+    sfm = json.loads(capsys.readouterr().out)["stations"][0]["loads"]["bending"]
+    assert mdm["max"]["one_g"] > 1.3 * sfm["max"]["one_g"] > 0
+    argv = ["turbulence", "twinjet", "--station", "aft_fuselage@root", "--json"]
+    assert main([*argv, "--load-method", "mam", "--retained", "6"]) == 0
+    mam = json.loads(capsys.readouterr().out)["stations"][0]["loads"]["bending"]
+    assert mam["one_g"] == pytest.approx(mdm["max"]["one_g"], rel=1e-9)

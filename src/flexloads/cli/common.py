@@ -18,6 +18,7 @@ import xarray as xr
 from flexloads.control.lqr import PAPER_Q_RIGID, PAPER_R, LQRError, lqr_gain, lqr_weights
 from flexloads.dynamics.eom import FlightModel, build_flight_model
 from flexloads.dynamics.trim import TrimCondition, TrimResult, trim
+from flexloads.loads.linear import LOAD_METHODS, RETAINED_DEFAULT
 from flexloads.loads.peaks import EXTREMES
 from flexloads.loads.stations import MonitoringStation, resolve_stations
 from flexloads.model import ModelError, bundled_models, load_model
@@ -635,6 +636,80 @@ def add_station_argument(parser: argparse.ArgumentParser, default: str) -> None:
         "right_wing@root or right_wing@0.25) or COMPONENT:STATION_M, m along its r.a from "
         f"its root; repeat for more ({default})",
     )
+
+
+def add_load_method_arguments(parser: argparse.ArgumentParser, option: str) -> None:
+    """The load recovery method (``args.load_method``) and MAM's ``--retained``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        A sub-command's parser.
+    option : str
+        The method's option: ``--method`` on ``loads``, ``--load-method`` on ``gust`` and
+        ``turbulence`` (whose ``--method`` is the time integration's).
+    """
+    parser.add_argument(option, dest="load_method", choices=LOAD_METHODS, default=None,
+                        help="how the station loads are recovered: summation of forces (sfm, "
+                        "the default), mode displacement (mdm) or mode acceleration (mam); "
+                        "docs/loads.md")  # fmt: skip
+    parser.add_argument("--retained", type=ASF_COUNT, metavar="N",
+                        help="with mam: the elastic aircraft shape functions whose dynamics "
+                        f"are kept, at most the model's elastic coordinates (default "
+                        f"{RETAINED_DEFAULT})")  # fmt: skip
+
+
+def check_load_method(args: argparse.Namespace, option: str, used: bool = True) -> None:
+    """What the load-method options alone cannot say, before any model is read.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments (``load_method``, ``retained``).
+    option : str
+        The method's option, to name (``--method`` or ``--load-method``).
+    used : bool, optional
+        Whether the command computes station loads at all (``gust`` without ``--loads``
+        or ``--station`` does not).
+
+    Raises
+    ------
+    ModelError
+        ``option`` without station loads, or ``--retained`` without ``mam``.
+    """
+    if args.load_method is not None and not used:
+        raise ModelError("command line", option, "is only used with --loads or --station")
+    if args.retained is not None and args.load_method != "mam":
+        raise ModelError("command line", "--retained", f"is only used with {option} mam")
+
+
+def load_method_of(args: argparse.Namespace, model: FlightModel) -> dict[str, Any]:
+    """Keyword arguments ``load_method`` and ``load_retained`` of a response function.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments (``load_method``, ``retained``).
+    model : FlightModel
+        The flight model (its elastic coordinates bound ``--retained``).
+
+    Returns
+    -------
+    dict
+        For `flexloads.response.fly_gust` and `turbulence_dataset`.
+
+    Raises
+    ------
+    ModelError
+        MAM retaining more shape functions than the model has elastic coordinates.
+    """
+    method = args.load_method or "sfm"
+    retained = RETAINED_DEFAULT if args.retained is None else args.retained
+    if method == "mam" and retained > model.n_elastic:
+        given = "--retained" if args.retained is not None else "--retained (default)"
+        raise ModelError("command line", given, f"{retained} is more than the model's "
+                         f"{model.n_elastic} elastic coordinates")  # fmt: skip
+    return {"load_method": method, "load_retained": retained}
 
 
 def check_station_specs(specs: Sequence[str] | None) -> None:

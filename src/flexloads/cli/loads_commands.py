@@ -14,14 +14,17 @@ import xarray as xr
 from flexloads.cli.common import (
     FLIGHT_PROFILE_FACTOR,
     INTENSITY,
+    add_load_method_arguments,
     add_model_argument,
     add_station_argument,
+    check_load_method,
     check_memory,
     check_output_folder,
     check_station_specs,
     design_document,
     design_table,
     load_flight_model,
+    load_method_of,
     peak_document,
     peak_table,
     stations_of,
@@ -91,6 +94,7 @@ def register(sub: Any) -> None:
                        "(default: CS-25's at the altitude × --fg, F_g in "
                        f"{FLIGHT_PROFILE_FACTOR.text})")  # fmt: skip
     add_station_argument(loads, "default: the defaults and the model file's")
+    add_load_method_arguments(loads, "--method")
     loads.add_argument("--json", action="store_true", help="print one JSON document")
     loads.add_argument(
         "--out",
@@ -117,6 +121,7 @@ def _check_loads(args: argparse.Namespace) -> None:
             raise ModelError("command line", "--intensity", "is only used with --turbulence")
         _check_gust(args)
     check_station_specs(args.station)
+    check_load_method(args, "--method")
 
 
 def section_stations(model: FlightModel) -> tuple[MonitoringStation, ...]:
@@ -181,9 +186,10 @@ def _run_loads(args: argparse.Namespace) -> int:
     stations = stations_of(args)
     assert stations is not None  # loads has no --loads switch: always stations
     model = load_flight_model(args)
+    recovery = load_method_of(args, model)
     cuts = section_stations(model) if args.out else ()
     if args.turbulence:
-        return _run_turbulence_loads(args, model, stations, cuts)
+        return _run_turbulence_loads(args, model, stations, cuts, recovery)
     samples = int(np.floor(args.time / args.dt + 0.5)) + 1
     count = len(stations) + len(cuts)
     needed = gust_memory(model, samples) + _LOAD_BYTES * samples * len(STATION_LOADS) * count
@@ -197,7 +203,7 @@ def _run_loads(args: argparse.Namespace) -> int:
     attrs = _case_attrs(args, model, description)
     every = (*stations, *cuts)
     flown = fly_gust(model, result, linear, gust, times, gain=gain, attrs=attrs,
-                     stations=every)  # fmt: skip
+                     stations=every, **recovery)  # fmt: skip
     dataset = flown.isel(station=slice(0, len(stations)))
     peaks = peak_loads(dataset)
     written = None
@@ -208,16 +214,29 @@ def _run_loads(args: argparse.Namespace) -> int:
                      Path(args.out) / DISTRIBUTIONS_FILE)  # fmt: skip
     if args.json:
         document = {"gust": description, "control": dataset.attrs["control"],
-                    "stations": peak_document(peaks), "out": written,
+                    **_method_entry(recovery), "stations": peak_document(peaks), "out": written,
                     "distributions": _distributions_path(args)}  # fmt: skip
         print(json.dumps(document, indent=2))
         return 0
-    print(f"{description}; {dataset.attrs['control']}")
+    print(f"{description}; {dataset.attrs['control']}; loads by {_method_text(recovery)}")
     print(peak_table(peaks))
     if written:
         print(f"station loads and their peaks written to {written}, the loads along every "
               f"beam to {_distributions_path(args)}")  # fmt: skip
     return 0
+
+
+def _method_entry(recovery: dict[str, Any]) -> dict[str, Any]:
+    # JSON: the method, and MAM's retained shape functions.
+    entry: dict[str, Any] = {"load_method": recovery["load_method"]}
+    if recovery["load_method"] == "mam":
+        entry["retained"] = recovery["load_retained"]
+    return entry
+
+
+def _method_text(recovery: dict[str, Any]) -> str:
+    method = recovery["load_method"]
+    return f"MAM, {recovery['load_retained']} retained" if method == "mam" else method.upper()
 
 
 def _distributions_path(args: argparse.Namespace) -> str | None:
@@ -229,6 +248,7 @@ def _run_turbulence_loads(
     model: FlightModel,
     stations: tuple[MonitoringStation, ...],
     cuts: tuple[MonitoringStation, ...],
+    recovery: dict[str, Any],
 ) -> int:
     intensity = args.intensity
     if intensity is None:
@@ -241,7 +261,7 @@ def _run_turbulence_loads(
     analysed = turbulence_dataset(model, result, linear, intensity, gain=gain,
                                   direction=direction,
                                   attrs=_case_attrs(args, model, description),
-                                  stations=(*stations, *cuts))  # fmt: skip
+                                  stations=(*stations, *cuts), **recovery)  # fmt: skip
     dataset = analysed.isel(station=slice(0, len(stations)))
     written = None
     if args.out:
@@ -250,11 +270,12 @@ def _run_turbulence_loads(
                      Path(args.out) / DISTRIBUTIONS_FILE)  # fmt: skip
     if args.json:
         document = {"case": description, "control": dataset.attrs["control"],
-                    "intensity_m_s": intensity, "stations": design_document(dataset),
+                    "intensity_m_s": intensity, **_method_entry(recovery),
+                    "stations": design_document(dataset),
                     "out": written, "distributions": _distributions_path(args)}  # fmt: skip
         print(json.dumps(document, indent=2))
         return 0
-    print(f"{description}; {dataset.attrs['control']}")
+    print(f"{description}; {dataset.attrs['control']}; loads by {_method_text(recovery)}")
     print(design_table(dataset))
     if written:
         print(f"station loads written to {written}, the loads along every beam to "

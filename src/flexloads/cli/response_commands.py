@@ -20,9 +20,11 @@ from flexloads.cli.common import (
     STATION_LOADS_COST,
     TIME_STEP,
     add_flight_condition,
+    add_load_method_arguments,
     add_lqr_arguments,
     add_model_argument,
     add_station_argument,
+    check_load_method,
     check_memory,
     check_output_folder,
     check_station_specs,
@@ -30,6 +32,7 @@ from flexloads.cli.common import (
     design_table,
     finite_or_none,
     load_flight_model,
+    load_method_of,
     lqr_gain_of,
     peak_document,
     peak_table,
@@ -171,6 +174,7 @@ def add_loads_arguments(parser: argparse.ArgumentParser) -> None:
                         f"file's (off by default: {STATION_LOADS_COST})")  # fmt: skip
     add_station_argument(parser, "implies --loads; default with --loads: the defaults and "
                          "the model file's")  # fmt: skip
+    add_load_method_arguments(parser, "--load-method")
 
 
 def add_time_arguments(parser: argparse.ArgumentParser) -> None:
@@ -198,7 +202,9 @@ def _check_gust(args: argparse.Namespace) -> None:
         raise ModelError("command line", "--fg", "is only used with --cs25")
     if args.out is not None:
         check_output_folder(args.out)
-    check_station_specs(getattr(args, "station", None))
+    if hasattr(args, "loads"):  # gust; loads checks its own
+        check_station_specs(args.station)
+        check_load_method(args, "--load-method", args.loads or bool(args.station))
 
 
 def _check_turbulence(args: argparse.Namespace) -> None:
@@ -207,6 +213,7 @@ def _check_turbulence(args: argparse.Namespace) -> None:
     if args.out is not None:
         check_output_folder(args.out)
     check_station_specs(args.station)
+    check_load_method(args, "--load-method", args.loads or bool(args.station))
 
 
 def _add_case_arguments(parser: argparse.ArgumentParser) -> None:
@@ -293,6 +300,7 @@ def _run_gust(args: argparse.Namespace) -> int:
         needed += 8.0 * 4 * samples * len(STATION_LOADS) * len(stations)
         what += f" and {len(stations)} stations"
     check_memory(needed, "--time/--dt", what)
+    recovery = load_method_of(args, model) if stations else {}
     if args.method == "paper" and args.lateral:
         raise ModelError("command line", "--lateral", "use --method direct or nonlinear")
     gust, description = _gust_of(args, model)
@@ -300,7 +308,7 @@ def _run_gust(args: argparse.Namespace) -> int:
     times = args.dt * np.arange(samples)
     attrs = _case_attrs(args, model, description)
     dataset = fly_gust(model, result, linear, gust, times, method=args.method, gain=gain,
-                       attrs=attrs, stations=stations)  # fmt: skip
+                       attrs=attrs, stations=stations, **recovery)  # fmt: skip
     peaks = None if stations is None else peak_loads(dataset)
     summary = peak_responses(dataset)
     limits = control_limit_report(model.aircraft, dataset, result.values)
@@ -347,6 +355,7 @@ def _run_gust(args: argparse.Namespace) -> int:
 def _run_turbulence(args: argparse.Namespace) -> int:
     stations = stations_of(args)  # the model file alone: bad stations before any work
     model = load_flight_model(args)
+    recovery = load_method_of(args, model) if stations else {}
     intensity = args.intensity
     if intensity is None:
         intensity = continuous_turbulence_intensity(
@@ -358,7 +367,7 @@ def _run_turbulence(args: argparse.Namespace) -> int:
     dataset = turbulence_dataset(model, result, linear, intensity, gain=gain,
                                  direction=direction,
                                  attrs=_case_attrs(args, model, description),
-                                 stations=stations)  # fmt: skip
+                                 stations=stations, **recovery)  # fmt: skip
     written = None
     if args.out:
         written = str(write_netcdf(dataset, Path(args.out) / "turbulence_response.nc"))
