@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 from pathlib import Path
 
@@ -235,3 +236,28 @@ def test_gust_and_turbulence_take_a_load_method(capsys):
     assert main([*argv, "--load-method", "mam", "--retained", "6"]) == 0
     mam = json.loads(capsys.readouterr().out)["stations"][0]["loads"]["bending"]
     assert mam["one_g"] == pytest.approx(mdm["max"]["one_g"], rel=1e-9)
+
+
+def test_distributions_that_would_not_fit_are_refused_before_the_trim(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys
+):
+    from flexloads.cli import common, loads_commands
+    from flexloads.cli.common import load_flight_model
+
+    model = load_flight_model(argparse.Namespace(model="twinjet", ea_offset=None))
+    samples, loads = 101, 5
+    stations = loads_commands.gust_memory(model, samples) + 32.0 * samples * loads * 2
+    sections = 32.0 * samples * loads * len(loads_commands.section_stations(model))
+    # Room for the two stations' run, not for the sections' distributions as well.
+    monkeypatch.setattr(common, "available_memory", lambda: int(2 * (stations + sections / 2)))
+
+    def no_trim(*args):
+        raise AssertionError("trimmed before the memory was checked")
+
+    assert main(["loads", "twinjet", *CASE, *STATIONS]) == 0  # fits without --out
+    capsys.readouterr()
+    monkeypatch.setattr(loads_commands, "_linear_case", no_trim)
+    assert main(["loads", "twinjet", *CASE, *STATIONS, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "--time/--dt: 101 samples, 2 stations and 154 sections (--out) need about" in err
