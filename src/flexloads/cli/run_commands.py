@@ -33,8 +33,9 @@ def register(sub: Any) -> None:
         description="Run every case of a study file (docs/studies.md): trim, linearize, "
         "gust or turbulence, loads at the monitoring stations. With no STUDY, the bundled "
         "paper study (the twin-jet's three e.a positions through the paper's 5 m/s gust "
-        "under LQR, in both readings of the gust). A progress line per case stage on "
-        "stderr, a summary table at the end; the results go to DIR/<study name>.nc.",
+        "under LQR, in both readings of the gust). Prints a progress line per case stage "
+        "on stderr and a summary table at the end; writes the results to "
+        "DIR/<study name>.nc (--out, default the current folder).",
     )
     run.add_argument("study", nargs="?", metavar="STUDY",
                      help="study file (default: the bundled paper study)")  # fmt: skip
