@@ -1,12 +1,12 @@
 """Our counterparts of the paper's Figs. 11-14: root loads and tip motions of the twin-jet
 through the paper's gust, the three e.a positions of Table 2, SFM against MDM and MAM.
 
-Run from the repository root: ``python docs/scripts/paper_loads_figures.py`` (about 50 s
+Run from the repository root: ``python docs/scripts/paper_loads_figures.py`` (about 60 s
 of one core's time). Writes docs/img/paper_loads_fig11.png (root shear increment of the right
 wing, right tail and aft fuselage by SFM, MDM and MAM, three cases) and
 docs/img/paper_loads_fig12_14.png (tip deflections and twists, root shear, bending and
 torsion of the right wing, aft fuselage and right tail), and prints the tables of
-docs/loads.md, "The paper's Figs. 11-14". With ``--refine`` (about 60 s): case 2 through
+docs/loads.md, "The paper's Figs. 11-14". With ``--refine`` (about 45 s): case 2 through
 the short gust with 2, 4 and 8 shape functions per DOF, full-order MDM against SFM.
 
 Each case: trim at 250 m/s, 7620 m; the full-order linear model (32 shape functions);
@@ -16,16 +16,15 @@ of the paper's "5 m/s over 4 s" gust: *literal*, the gust lasts 4 s (H = 500 m),
 flown; *short*, H = 30 m and the 4 s are the simulated time. Loads are increments about
 the 1-g trim, at the roots:
 
-- SFM: ``load_incremental`` of the gust Dataset (the linear output rows);
-- MDM (all): Eq. (26) on the response's elastic coordinates δq, every shape function;
+- SFM: ``load_incremental`` of ``fly_gust(..., load_method="sfm")``;
+- MDM (all 32): ``load_method="mdm"``, Eq. (26) on the response's elastic coordinates;
 - MDM(18): δq projected on the paper's 18 lowest elastic aircraft shape functions,
-  ξ = Φ_rᵀ M(0) [0; δq] (what a model reduced to them would carry);
-- MAM(18): the same 18 plus the residual flexibility of the other 14 under the
-  incremental generalized forces δf(t) (aerodynamics, gravity, thrust, the gust; inertia
-  relief), evaluated on the response's own states.
+  ξ = Φ_rᵀ M(0) [0; δq] (what a model reduced to them would carry), here;
+- MAM(18): ``load_method="mam", load_retained=18``: the same 18 plus the residual
+  flexibility of the other 14 under the incremental generalized forces (inertia relief).
 
-SFM's torsion is about the r.a; MDM's about the e.a. The SFM torsion shown beside MDM is
-moved to the e.a, T_e = T − y S (docs/loads.md, sign convention).
+Torsion is compared about the e.a, T_e = T − y S with each method's own shear (the
+Dataset's torsion is about the r.a; docs/loads.md, sign convention).
 """
 
 from __future__ import annotations
@@ -41,7 +40,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from flexloads.control.lqr import lqr_gain, paper_weights
-from flexloads.dynamics.eom import build_flight_model, generalized_forces, velocities
+from flexloads.dynamics.eom import build_flight_model
 from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
 from flexloads.gust import OneMinusCosineGust, front_ahead_of
@@ -52,7 +51,6 @@ from flexloads.model import load_model, parse_model
 from flexloads.model.variants import with_elastic_axis_offset
 from flexloads.modes import solve_modes
 from flexloads.response import fly_gust
-from flexloads.simulate import simulate_two_step
 
 ROOT = Path(__file__).resolve().parents[2]
 CASES = {1: -0.030, 2: 0.0, 3: 0.030}  # Table 2, positive aft of the r.a
@@ -67,44 +65,22 @@ READINGS = {  # name: (gust gradient H in m, time flown in s)
 REFINE = (2, 4, 8)  # shape functions per DOF, for ``--refine``
 
 
-def mdm_matrices(structure, modes) -> dict:
-    """Root MDM loads as matrices on δq: every function, the 18 retained, MAM's residual.
+def truncated_mdm(structure, modes) -> np.ndarray:
+    """Root MDM(18) loads as a matrix on δq, shape (components, 3 loads, n).
 
-    Returns a dict of arrays of shape (components, 3 loads, n) or (…, 6 + n): ``all`` and
-    ``r18`` act on δq, ``res`` on δf (over V); loads shear, bending, torsion about the e.a.
+    δq projected on the 18 lowest elastic aircraft shape functions, Φ_r Φ_rᵀ M(0) [0; δq],
+    then Eq. (26) column by column (MDM is linear in q); loads shear, bending, torsion
+    about the e.a.
     """
-    n = structure.n_elastic
     root = {c: [0.0] for c in COMPONENTS}
 
     def on(q):
         loads = displacement_loads(structure, q, root)
         return np.array([loads[c].values[0, :3] for c in COMPONENTS])
 
-    C = np.stack([on(e) for e in np.eye(n)], axis=-1)  # MDM is linear in q
-    mam = mode_acceleration(structure, modes, RETAINED)
-    project = (mam.shapes @ mam.shapes.T @ structure.M0[:, 6:])[6:]  # δq -> Φ_r ξ
-    return {"all": C, "r18": C @ project, "res": C @ mam.residual[6:], "mam": mam}
-
-
-def generalized_force_history(model, result, linear, gust, times, two, G) -> np.ndarray:
-    """Incremental generalized forces δf(t) = f(x(t), u(t), w) − f(trim), shape (k, 6 + n).
-
-    The zero- plus first-order state of the paper's procedure, the LQR acting on the first
-    order (u⁽¹⁾ = −G δx⁽¹⁾), the gust at each strip at time t.
-    """
-
-    def force(x, u, t):
-        R, angles, q, p = model.unpack(x)
-        V = velocities(model, q, p)
-        F, M, Q = generalized_forces(model, angles, V, q, u, result.density, R=R, t=t, wind=gust)
-        return np.concatenate([F, M, Q])
-
-    f0 = force(linear.x0, linear.u0, 0.0)
-    out = []
-    for t, dx, dx1 in zip(times, two.total, two.first_order, strict=True):
-        x = linear.x0 + linear.drift * t + dx
-        out.append(force(x, linear.u0 - G @ dx1, float(t)) - f0)
-    return np.array(out)
+    C = np.stack([on(e) for e in np.eye(structure.n_elastic)], axis=-1)
+    shapes = mode_acceleration(structure, modes, RETAINED).shapes
+    return C @ (shapes @ shapes.T @ structure.M0[:, 6:])[6:]
 
 
 def fly(offset: float, reading: str, base=None) -> dict:
@@ -121,33 +97,30 @@ def fly(offset: float, reading: str, base=None) -> dict:
     gust = OneMinusCosineGust(5.0, H, front=front_ahead_of(model.strips.position))
     times = np.arange(0.0, duration + DT / 2, DT)
     stations = resolve_stations(aircraft, [f"{c}@root" for c in COMPONENTS])
-    d = fly_gust(model, result, linear, gust, times, method="paper", gain=G, stations=stations)
     names = [s.name for s in stations]
-    inc = d.load_incremental.sel(station=names)
-    sfm = np.stack([inc.sel(load=k).values for k in LOADS], axis=-1)  # (k, comp, load)
+    # Torsion about the e.a, T_e = T − y S (each method's own shear), to set against MDM's.
     y = np.array([offset if c != "aft_fuselage" else 0.0 for c in COMPONENTS])
-    sfm_ea = sfm.copy()
-    sfm_ea[..., 2] = sfm[..., 2] - y * sfm[..., 0]  # T_e = T − y S
+    out, d = {}, None
+    for method, key in (("sfm", "sfm"), ("mdm", "mdm"), ("mam", "mam18")):
+        d = fly_gust(model, result, linear, gust, times, method="paper", gain=G,
+                     stations=stations, load_method=method, load_retained=RETAINED)  # fmt: skip
+        inc = d.load_incremental.sel(station=names)
+        loads = np.stack([inc.sel(load=k).values for k in LOADS], axis=-1)  # (k, comp, load)
+        out[key] = loads
+        out[f"{key}_ea"] = loads.copy()
+        out[f"{key}_ea"][..., 2] = loads[..., 2] - y * loads[..., 0]
+        if method == "sfm":
+            one_g = d.load_1g.sel(station=names)
+            out["one_g"] = np.stack([one_g.sel(load=k).values for k in LOADS], axis=-1)
     S = model.structure
-    mats = mdm_matrices(S, solve_modes(S))
-    dq = d.elastic.values
-    two = simulate_two_step(model, result, linear, gust, times, gain=G)
-    assert np.allclose(two.total[:, 6 : 6 + S.n_elastic], dq)  # the same history as fly_gust's
-    df = generalized_force_history(model, result, linear, gust, times, two, G)
-    mdm = np.einsum("clj,kj->kcl", mats["all"], dq)
-    mdm18 = np.einsum("clj,kj->kcl", mats["r18"], dq)
-    mam18 = mdm18 + np.einsum("clj,kj->kcl", mats["res"], df)
-    tips = {
-        c: {
-            "deflection": d.tip_deflection.sel(component=c).values,
-            "twist": d.tip_twist.sel(component=c).values,
-        }
+    out["mdm18"] = np.einsum("clj,kj->kcl", truncated_mdm(S, solve_modes(S)), d.elastic.values)
+    out["time"] = times
+    out["tips"] = {
+        c: {"deflection": d.tip_deflection.sel(component=c).values,
+            "twist": d.tip_twist.sel(component=c).values}
         for c in COMPONENTS
-    }
-    one_g = d.load_1g.sel(station=names)
-    return {"time": times, "sfm": sfm, "sfm_ea": sfm_ea, "mdm": mdm, "mdm18": mdm18,
-            "mam18": mam18, "tips": tips,
-            "one_g": np.stack([one_g.sel(load=k).values for k in LOADS], axis=-1)}  # fmt: skip
+    }  # fmt: skip
+    return out
 
 
 def _span(x: np.ndarray) -> str:
@@ -193,7 +166,8 @@ def report(data: dict) -> None:
                 gaps.append(_gap(r["mdm"][:, i, 1], r["sfm"][:, i, 1]))
                 # The aft fuselage carries no torsion in symmetric flight (SFM: 1e-8 N m).
                 torsion = r["sfm_ea"][:, i, 2]
-                twist = _gap(r["mdm"][:, i, 2], torsion) if np.abs(torsion).max() > 1e-3 else None
+                big = np.abs(torsion).max() > 1e-3
+                twist = _gap(r["mdm_ea"][:, i, 2], torsion) if big else None
                 cells = [f"{p:,.0f}" for p in peaks] + [f"{g:.0%}" for g in gaps]
                 cells.append("—" if twist is None else f"{twist:.0%}")
                 print(f"| {case} | {c} | " + " | ".join(cells) + " |")
