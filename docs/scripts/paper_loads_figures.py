@@ -65,12 +65,12 @@ READINGS = {  # name: (gust gradient H in m, time flown in s)
 REFINE = (2, 4, 8)  # shape functions per DOF, for ``--refine``
 
 
-def truncated_mdm(structure, modes) -> np.ndarray:
-    """Root MDM(18) loads as a matrix on δq, shape (components, 3 loads, n).
+def mdm_matrices(structure, modes) -> tuple[np.ndarray, np.ndarray]:
+    """Root MDM(32) and MDM(18) loads as matrices on δq, each (components, 3 loads, n).
 
-    δq projected on the 18 lowest elastic aircraft shape functions, Φ_r Φ_rᵀ M(0) [0; δq],
-    then Eq. (26) column by column (MDM is linear in q); loads shear, bending, torsion
-    about the e.a.
+    Eq. (26) column by column (MDM is linear in q); for MDM(18) δq is first projected on
+    the 18 lowest elastic aircraft shape functions, Φ_r Φ_rᵀ M(0) [0; δq]. Loads shear,
+    bending, torsion about the e.a.
     """
     root = {c: [0.0] for c in COMPONENTS}
 
@@ -80,7 +80,7 @@ def truncated_mdm(structure, modes) -> np.ndarray:
 
     C = np.stack([on(e) for e in np.eye(structure.n_elastic)], axis=-1)
     shapes = mode_acceleration(structure, modes, RETAINED).shapes
-    return C @ (shapes @ shapes.T @ structure.M0[:, 6:])[6:]
+    return C, C @ (shapes @ shapes.T @ structure.M0[:, 6:])[6:]
 
 
 def fly(offset: float, reading: str, base=None) -> dict:
@@ -113,7 +113,11 @@ def fly(offset: float, reading: str, base=None) -> dict:
             one_g = d.load_1g.sel(station=names)
             out["one_g"] = np.stack([one_g.sel(load=k).values for k in LOADS], axis=-1)
     S = model.structure
-    out["mdm18"] = np.einsum("clj,kj->kcl", truncated_mdm(S, solve_modes(S)), d.elastic.values)
+    full, truncated = mdm_matrices(S, solve_modes(S))
+    out["mdm18"] = np.einsum("clj,kj->kcl", truncated, d.elastic.values)
+    # A cross-check of load_method="mdm": the same Eq. (26), built here column by column.
+    here = np.einsum("clj,kj->kcl", full, d.elastic.values)
+    assert np.abs(here - out["mdm_ea"]).max() < 1e-9 * np.abs(here).max()
     out["time"] = times
     out["tips"] = {
         c: {"deflection": d.tip_deflection.sel(component=c).values,
