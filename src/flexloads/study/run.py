@@ -18,7 +18,6 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-import pandas as pd
 import xarray as xr
 
 from flexloads import __version__
@@ -144,7 +143,7 @@ def run_case(
     if case.kind == "gust":
         gust, description = gust_of(case, model, airspeed, altitude)
         samples = int(np.floor(case.time / case.dt + 0.5)) + 1
-        times = case.dt * np.arange(samples)
+        times = np.asarray(case.dt * np.arange(samples), dtype=np.float64)
         dataset = fly_gust(model, result, linear, gust, times, method=case.method, gain=gain,
                            attrs=attrs | {"case": description}, stations=stations)  # fmt: skip
     elif case.kind == "turbulence":
@@ -368,9 +367,9 @@ def study_dataset(study: StudyFile, results: dict[str, xr.Dataset]) -> xr.Datase
                 attrs[f"{case.name}{SEPARATOR}{target}"] = str(own[key])
     bare = [d.drop_attrs(deep=False) for d in datasets]
     if _stackable(bare):
-        combined = xr.concat(bare, dim=pd.Index(names, name="case"), join="outer",
-                             data_vars="all", coords="minimal", compat="equals",
-                             combine_attrs="drop")  # fmt: skip
+        combined = xr.concat(bare, dim="case", join="outer", data_vars="all",
+                             coords="minimal", compat="equals",
+                             combine_attrs="drop").assign_coords(case=list(names))  # fmt: skip
         layout = "case"
     else:
         parts = []
@@ -513,8 +512,8 @@ def summary(dataset: xr.Dataset) -> list[dict[str, Any]]:
             roots = [str(s) for s in one.station.values if str(s).endswith("wing@root")]
             source = "load_total" if "load_total" in one else "load_1g"
             if roots and source in one:
-                values = one[source].sel(station=roots[0], load="bending")
-                row["wing_root_bending_Nm"] = float(np.nanmax(np.abs(values.values)))
+                bending = one[source].sel(station=roots[0], load="bending")
+                row["wing_root_bending_Nm"] = float(np.nanmax(np.abs(bending.values)))
         if "tip_deflection" in one and "component" in one.coords:
             wings = [str(c) for c in one.component.values if str(c).endswith("wing")]
             if wings:

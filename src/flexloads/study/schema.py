@@ -55,8 +55,9 @@ Number = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 def _range(bounds: tuple[float, float], default: Any, low_open: bool = False) -> Any:
     # A number key within its range; None stays allowed where the default is None.
     low, high = bounds
-    bound = {"gt": low} if low_open else {"ge": low}
-    return Field(default, strict=True, allow_inf_nan=False, le=high, **bound)
+    if low_open:
+        return Field(default, strict=True, allow_inf_nan=False, gt=low, le=high)
+    return Field(default, strict=True, allow_inf_nan=False, ge=low, le=high)
 
 
 class _Table(BaseModel):
