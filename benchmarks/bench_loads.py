@@ -11,6 +11,10 @@ and the per-station cost. Also prints the trim root loads by SFM and MDM. Then, 
 default monitoring stations (`flexloads.loads.stations.default_stations`), in the same run:
 
 - the station-load output rows (`flexloads.outputs.station_load_outputs`), per station;
+- the SFM rows (`flexloads.loads.linear.linear_loads`, derivatives of SFM alone composed
+  with A, B, E) against the complex step of SFM composed with the right-hand side along
+  every state, control and strip gust (how they were first built), at 1 station, the 22
+  default stations and every station (704 rows), and their ratio;
 - SFM recovery on a history at those stations only, per time step;
 - a 0.5 s gust response (direct and nonlinear) with and without the station loads, and
   their ratio.
@@ -22,13 +26,15 @@ import time
 
 import numpy as np
 
+from flexloads.derivatives import complex_step_jacobian
 from flexloads.dynamics.eom import build_flight_model, rhs
-from flexloads.dynamics.linearize import linearize
+from flexloads.dynamics.linearize import linearize, strip_wind
 from flexloads.dynamics.trim import TrimCondition, trim
 from flexloads.gust import OneMinusCosineGust, front_ahead_of
 from flexloads.loads import build_load_model, displacement_loads, summation_loads, trim_loads
-from flexloads.loads.linear import summation_history
+from flexloads.loads.linear import linear_loads, summation_history
 from flexloads.loads.stations import default_stations
+from flexloads.loads.summation import LoadModel
 from flexloads.model import load_model
 from flexloads.outputs import station_load_outputs
 from flexloads.response import fly_gust
@@ -70,10 +76,46 @@ def main() -> None:
     _response_costs(model, result)
 
 
+def _whole_complex_step(loads, linear, density):
+    # The rows as first built: rhs + SFM along all states, controls and strip gusts.
+    x0, u0 = linear.x0, linear.u0
+
+    def stack(x, u, wind=None):
+        xdot = rhs(loads.model, 0.0, x, u, density, wind)
+        got = summation_loads(loads, x, xdot, u, density, 0.0, wind)
+        return np.concatenate([got[name].values.T.ravel() for name in loads.cuts])
+
+    still = np.zeros(len(loads.model.strips.station))
+    return (complex_step_jacobian(lambda x: stack(x, u0), x0),
+            complex_step_jacobian(lambda u: stack(x0, u), u0),
+            complex_step_jacobian(lambda w: stack(x0, u0, strip_wind(w)), still),
+            complex_step_jacobian(lambda w: stack(x0, u0, strip_wind(w, True)), still))  # fmt: skip
+
+
+def _row_costs(model, result, linear, stations) -> None:
+    # The SFM rows taken apart against the whole complex step, in the same run.
+    wanted: dict[str, list[float]] = {}
+    for s in stations:
+        wanted.setdefault(s.component, []).append(s.station_m)
+    some = build_load_model(model, {c: np.unique(r) for c, r in wanted.items()})
+    cases = {
+        "1 station (wing root)": LoadModel(model, {"right_wing": build_load_model(
+            model, {"right_wing": [0.0]}).cuts["right_wing"]}),
+        f"{len(stations)} default stations": LoadModel(model, {c: some.cuts[c] for c in wanted}),
+        "every station": build_load_model(model),
+    }  # fmt: skip
+    for label, loads in cases.items():
+        t_new, rows = _best_of(lambda lm=loads: linear_loads(lm, linear, result.density), 3)
+        t_old, _ = _best_of(lambda lm=loads: _whole_complex_step(lm, linear, result.density), 1)
+        print(f"SFM rows, {label:24s} ({len(rows.y0):4d} rows): {t_new:6.3f} s, whole complex "
+              f"step {t_old:6.3f} s, ratio {t_old / t_new:5.1f}")  # fmt: skip
+
+
 def _response_costs(model, result) -> None:
     # Station loads in a response: their rows once, recovery per step, and a whole case.
     linear = linearize(model, result)
     stations = default_stations(model.aircraft)
+    _row_costs(model, result, linear, stations)
     t_rows, monitored = _best_of(lambda: station_load_outputs(model, result, linear, stations),
                                  repeat=2)  # fmt: skip
     count = len(monitored.rows.y0)

@@ -28,12 +28,19 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from flexloads.derivatives import complex_step_jacobian
+from flexloads.derivatives import STEP, complex_step_jacobian
 from flexloads.dynamics.eom import WindField, generalized_forces, rhs, velocities
 from flexloads.dynamics.linearize import LinearModel, strip_wind
 from flexloads.loads.acceleration import ModeAcceleration
 from flexloads.loads.displacement import displacement_operator
-from flexloads.loads.summation import LOAD_UNITS, LoadModel, load_names, summation_loads
+from flexloads.loads.summation import (
+    LOAD_UNITS,
+    LoadModel,
+    load_names,
+    point_loads,
+    summation_loads,
+)
+from flexloads.structure.inertia import mass_matrix
 
 LOAD_METHODS: tuple[str, ...] = ("sfm", "mdm", "mam")
 # The paper's number of retained elastic aircraft shape functions (its 24-DOF model).
@@ -241,15 +248,104 @@ def acceleration_rows(
     )  # fmt: skip
 
 
+def _points(model, x, xdot, u, density, wind=None) -> tuple[NDArray, NDArray, NDArray]:
+    # Every point of `point_loads` in one list: nodes, strips, engines (force, moment,
+    # position, each (P, 3)), the order of `_weights`.
+    pts = point_loads(model, x, xdot, u, density, 0.0, wind)
+    parts = [pts[k] for k in ("nodes", "strips", "engines")]
+    force, moment, position = (np.concatenate([p[i] for p in parts]) for i in range(3))
+    return force, moment, position
+
+
+def _weights(cut) -> tuple[NDArray, NDArray]:
+    # The summation matrices of one component over `_points`' list (engines: no shift).
+    W = np.hstack([cut.nodes, cut.strips, cut.engines])
+    S = np.hstack([cut.nodes_shift, cut.strips_shift, np.zeros_like(cut.engines)])
+    return W, S
+
+
+def _load_derivatives(loads, q0, f0, p0, df, dm, dp, dq) -> NDArray[np.float64]:
+    """First-order change of every station load for a batch of point-load changes.
+
+    SFM is bilinear in the point forces and their arms: with F = W f, the shifted sum
+    H = S f, M = W (p × f + m) + span × H − c × F and M_ea = M + (c − e) × F,
+    δF = W δf, δM = W (δp × f + p × δf + δm) + span × δH − δc × F − c × δF, with
+    δc, δe the motion of the cut's r.a and e.a points under δq. `summation_loads`' own
+    sums and projection, differentiated by hand; checked against the complex step of the
+    whole (tests/test_loads_rows.py).
+
+    Parameters
+    ----------
+    loads : LoadModel
+        Summation matrices.
+    q0 : ndarray, shape (n,)
+        Elastic coordinates of the point of differentiation.
+    f0, p0 : ndarray, shape (P, 3)
+        Point forces (N) and deformed positions (m) there, `_points` order.
+    df, dm, dp : ndarray, shape (B, P, 3)
+        Their changes per unit of each of B inputs (N, N·m, m).
+    dq : ndarray, shape (B, n)
+        Change of q per unit input.
+
+    Returns
+    -------
+    ndarray, shape (rows, B)
+        ∂y/∂input, rows ordered as `linear_loads`.
+    """
+    torque = np.cross(dp, f0) + np.cross(p0, df) + dm
+    blocks = []
+    for cut in loads.cuts.values():
+        a = cut.beam.axes
+        W, S = _weights(cut)
+        F0 = W @ f0
+        c0 = cut.cut_point + cut.cut_Phi @ q0
+        e0 = cut.ea_point + cut.ea_Phi @ q0
+        dF = np.einsum("mp,bpi->bmi", W, df)
+        dH = np.einsum("mp,bpi->bmi", S, df)
+        dc = np.einsum("mik,bk->bmi", cut.cut_Phi, dq)
+        de = np.einsum("mik,bk->bmi", cut.ea_Phi, dq)
+        dM = (np.einsum("mp,bpi->bmi", W, torque) + np.cross(a.span, dH)
+              - np.cross(dc, F0) - np.cross(c0, dF))  # fmt: skip
+        dM_ea = dM + np.cross(dc - de, F0) + np.cross(c0 - e0, dF)
+        cols = [-dF @ a.normal, -dM @ np.cross(a.span, a.normal), dM @ a.twist, dM_ea @ a.twist]
+        if cut.lateral:
+            cols += [-dF @ a.aft, -dM @ np.cross(a.span, a.aft)]
+        # (B, m) per load -> rows load by load, station by station.
+        blocks += [c.T for c in cols]
+    return np.concatenate(blocks, axis=0)
+
+
+def _imaginary(model, x, xdot, u, density, wind=None) -> tuple[NDArray, NDArray, NDArray]:
+    f, m, p = _points(model, x, xdot, u, density, wind)
+    return f.imag / STEP, m.imag / STEP, p.imag / STEP
+
+
 def linear_loads(loads: LoadModel, linear: LinearModel, density: float) -> LinearLoads:
     """The output rows C, D, F of every station load about the linear model's trim.
+
+    SFM is L(x, ẋ, u, w), and ẋ = f(x, u, w) has the linear model's derivatives, so
+    C = ∂L/∂x + ∂L/∂ṗ A_p, D = ∂L/∂u + ∂L/∂ṗ B_p, F = ∂L/∂w + ∂L/∂ṗ E_p (F_lateral with
+    E_lateral), A_p the momentum rows of A: of ẋ, L sees only the momentum rates ṗ
+    (the d'Alembert forces). The partial derivatives of L are taken apart, each only
+    where it can be nonzero (docs/loads.md, "Linear output rows"):
+
+    - ∂L/∂x by complex step of the point loads along θ, q and p (R enters only the
+      wind's positions, and the derivative is taken in still air);
+    - ∂L/∂ṗ in closed form: V̇ = M(q)⁻¹ (ṗ − Ṁ V) is linear in ṗ, and so are the node
+      accelerations and the rotary-inertia rates;
+    - ∂L/∂u by complex step along the 4 controls;
+    - ∂L/∂w by one complex step of all strips together (a strip's forces depend on the
+      gust at that strip alone, through its local air velocity), vertical and lateral.
+
+    The point-load derivatives then pass through SFM's sums, differentiated by hand
+    (`_load_derivatives`), all inputs at once.
 
     Parameters
     ----------
     loads : LoadModel
         Summation matrices (`build_load_model`) of the same flight model.
     linear : LinearModel
-        The linearization (x0, u0) to differentiate about.
+        The linearization (x0, u0, A, B, E, E_lateral) to differentiate about.
     density : float
         Air density of the trim (kg/m³).
 
@@ -258,22 +354,85 @@ def linear_loads(loads: LoadModel, linear: LinearModel, density: float) -> Linea
     LinearLoads
         Rows ordered by component, then load, then station.
     """
-    x0, u0 = linear.x0, linear.u0
+    model = loads.model
+    nodes = model.structure.nodes
+    n = model.n_elastic
+    x0 = np.asarray(linear.x0, dtype=float)
+    u0 = np.asarray(linear.u0, dtype=float)
+    xdot0 = rhs(model, 0.0, x0, u0, density)
+    q0 = model.unpack(x0)[2]
+    f0, _, p0 = _points(model, x0, xdot0, u0, density)
+    count = len(f0)
+
+    def derivatives(changes: list[tuple[NDArray, NDArray, NDArray]], dq: NDArray) -> NDArray:
+        df, dm, dp = (np.array([c[i] for c in changes]).reshape(-1, count, 3) for i in range(3))
+        return _load_derivatives(loads, q0, f0, p0, df, dm, dp, dq)
+
+    # ∂L/∂x: R (columns 0-2) appears only in the wind's positions.
+    columns = range(3, len(x0))
+    changes = []
+    for j in columns:
+        x = x0.astype(complex)
+        x[j] += 1j * STEP
+        changes.append(_imaginary(model, x, xdot0, u0, density))
+    dq = np.zeros((len(columns), n))
+    dq[np.arange(n) + 3, np.arange(n)] = 1.0  # the q columns are 6 … 6 + n − 1
+    L_x = np.zeros((_row_count(loads), len(x0)))
+    L_x[:, 3:] = derivatives(changes, dq)
+
+    # ∂L/∂ṗ: unit momentum rates through V̇ = M(q)⁻¹ ṗ to the node forces −m a, −ḣ.
+    V_rates = np.linalg.solve(mass_matrix(nodes, q0), np.eye(6 + n)).T  # (6 + n, 6 + n)
+    dV_f, dOmega, ds = V_rates[:, 0:3], V_rates[:, 3:6], V_rates[:, 6:]
+    rho = nodes.position + nodes.Phi @ q0
+    accel = (dV_f[:, None, :] + np.cross(dOmega[:, None, :], rho[None])
+             + np.einsum("nik,bk->bni", nodes.Phi, ds))  # fmt: skip
+    spin = np.einsum("nij,bnj->bni", nodes.inertia,
+                     dOmega[:, None, :] + np.einsum("nik,bk->bni", nodes.Theta, ds))  # fmt: skip
+    df = np.zeros((6 + n, count, 3))
+    dm = np.zeros_like(df)
+    N = len(nodes.mass)
+    df[:, :N] = -nodes.mass[None, :, None] * accel
+    dm[:, :N] = -spin
+    L_p = _load_derivatives(loads, q0, f0, p0, df, dm, np.zeros_like(df), np.zeros((6 + n, n)))
+
+    changes = []
+    for j in range(len(u0)):
+        u = u0.astype(complex)
+        u[j] += 1j * STEP
+        changes.append(_imaginary(model, x0, xdot0, u, density))
+    L_u = derivatives(changes, np.zeros((len(u0), n)))
+
+    strips = len(model.strips.station)
+    first = N  # the strips follow the nodes in `_points`
+    gusts = []
+    for lateral in (False, True):
+        f, m, _ = _imaginary(model, x0, xdot0, u0, density,
+                             strip_wind(np.full(strips, 1j * STEP), lateral))  # fmt: skip
+        df = np.zeros((strips, count, 3))
+        dm = np.zeros_like(df)
+        k = np.arange(strips)
+        df[k, first + k] = f[first : first + strips]
+        dm[k, first + k] = m[first : first + strips]
+        gusts.append(_load_derivatives(loads, q0, f0, p0, df, dm, np.zeros_like(df),
+                                       np.zeros((strips, n))))  # fmt: skip
+
+    p_rows = slice(6 + n, None)
     component, load, station, units = _row_labels(loads)
-    still = np.zeros(len(loads.model.strips.station))
     return LinearLoads(
         component=tuple(component),
         load=tuple(load),
         station=station,
         units=tuple(units),
         y0=_stack(loads, x0, u0, density),
-        C=complex_step_jacobian(lambda x: _stack(loads, x, u0, density), x0),
-        D=complex_step_jacobian(lambda u: _stack(loads, x0, u, density), u0),
-        F=complex_step_jacobian(lambda w: _stack(loads, x0, u0, density, strip_wind(w)), still),
-        F_lateral=complex_step_jacobian(
-            lambda w: _stack(loads, x0, u0, density, strip_wind(w, True)), still
-        ),
+        C=L_x + L_p @ linear.A[p_rows],
+        D=L_u + L_p @ linear.B[p_rows],
+        F=gusts[0] + L_p @ linear.E[p_rows],
+        F_lateral=gusts[1] + L_p @ linear.E_lateral[p_rows],
     )
+
+
+def _row_count(loads: LoadModel) -> int:
+    return sum(len(cut.station) * len(load_names(cut.lateral)) for cut in loads.cuts.values())
 
 
 def summation_history(
