@@ -35,7 +35,7 @@ from flexloads.gust import (
 )
 from flexloads.model import ModelError
 from flexloads.model.variants import with_elastic_axis_offset
-from flexloads.outputs import STATION_LOADS, station_load_outputs
+from flexloads.outputs import STATION_LOADS, StationLoadOutputs, station_load_outputs
 from flexloads.response import fly_gust, turbulence_dataset
 from flexloads.results import station_coordinates, write_netcdf
 from flexloads.structure import StructureError, build_structure
@@ -61,11 +61,15 @@ class Shared:
         ``(ea_offset, airspeed, altitude)`` to its `TrimResult`.
     linears : dict
         The same keys to the `LinearModel` about that trim.
+    loads : dict
+        The same keys and the stations (name, component, station in m) to their
+        `StationLoadOutputs` about that trim: the load rows, by SFM.
     """
 
     models: dict[float | None, FlightModel] = field(default_factory=dict)
     trims: dict[tuple, TrimResult] = field(default_factory=dict)
     linears: dict[tuple, LinearModel] = field(default_factory=dict)
+    loads: dict[tuple, StationLoadOutputs] = field(default_factory=dict)
 
 
 def _flight_model(study: StudyFile, case: Case, shared: Shared) -> FlightModel:
@@ -100,8 +104,9 @@ def run_case(
     shared : Shared, optional
         Models, trims and linearizations already computed; filled with this case's.
     stage : callable, optional
-        Called with each stage's name (``"model"``, ``"trim"``, ``"linearize"``, the
-        case's kind) as it starts.
+        Called with each stage's name (``"model"``, ``"trim"``, ``"linearize"``,
+        ``"load rows"``, the case's kind) as it starts; the trim, linearization and load
+        rows only when `shared` does not already hold them.
 
     Returns
     -------
@@ -132,6 +137,12 @@ def run_case(
         shared.linears[key] = linearize(model, result)
     linear = shared.linears[key]
     stations = study.stations[case.name]
+    where = tuple((s.name, s.component, float(s.station_m)) for s in stations)
+    if (key, where) not in shared.loads:
+        # The rows are derivatives about the trim (~1 s): the same for every case about it.
+        report("load rows")
+        shared.loads[key, where] = station_load_outputs(model, result, linear, stations)
+    monitored = shared.loads[key, where]
     gain = None
     if case.controller.lqr:
         Q, R = lqr_weights(linear.state_size, case.controller.q_rigid, case.controller.r)
@@ -145,7 +156,8 @@ def run_case(
         samples = int(np.floor(case.time / case.dt + 0.5)) + 1
         times = np.asarray(case.dt * np.arange(samples), dtype=np.float64)
         dataset = fly_gust(model, result, linear, gust, times, method=case.method, gain=gain,
-                           attrs=attrs | {"case": description}, stations=stations)  # fmt: skip
+                           attrs=attrs | {"case": description},
+                           load_outputs=monitored)  # fmt: skip
     elif case.kind == "turbulence":
         settings = case.turbulence
         intensity = settings.intensity
@@ -156,9 +168,8 @@ def run_case(
         dataset = turbulence_dataset(model, result, linear, intensity, gain=gain,
                                      direction=settings.direction,
                                      attrs=attrs | {"case": description},
-                                     stations=stations)  # fmt: skip
+                                     load_outputs=monitored)  # fmt: skip
     else:
-        monitored = station_load_outputs(model, result, linear, stations)
         units = "N or N m, by load (the units coordinate)"
         dataset = xr.Dataset(
             {"load_1g": (("station", "load"), monitored.one_g,
@@ -367,16 +378,17 @@ def study_dataset(study: StudyFile, results: dict[str, xr.Dataset]) -> xr.Datase
                 attrs[f"{case.name}{SEPARATOR}{target}"] = str(own[key])
     bare = [d.drop_attrs(deep=False) for d in datasets]
     if _stackable(bare):
+        # "drop_conflicts": the variables keep their units (the Datasets' own attrs are gone)
         combined = xr.concat(bare, dim="case", join="outer", data_vars="all",
-                             coords="minimal", compat="equals",
-                             combine_attrs="drop").assign_coords(case=list(names))  # fmt: skip
+                             coords="minimal", compat="equals", combine_attrs="drop_conflicts",
+                             ).assign_coords(case=list(names))  # fmt: skip
         layout = "case"
     else:
         parts = []
         for name, data in zip(names, bare, strict=True):
             renames = {k: f"{name}{SEPARATOR}{k}" for k in (*data.variables, *data.dims)}
             parts.append(data.rename(renames))
-        combined = xr.merge(parts, compat="no_conflicts", combine_attrs="drop")
+        combined = xr.merge(parts, compat="no_conflicts", combine_attrs="drop_conflicts")
         layout = "prefixed"
     now = datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
     combined.attrs = {
