@@ -16,6 +16,7 @@ import signal
 import sys
 from collections.abc import Sequence
 
+import flexloads.cli.report_commands as report_commands
 import flexloads.cli.run_commands as run_commands
 from flexloads import __version__, interrupts
 from flexloads.cli import flight_commands, loads_commands, response_commands, structure_commands
@@ -47,6 +48,7 @@ def build_parser() -> argparse.ArgumentParser:
     for group in (structure_commands, flight_commands, response_commands, loads_commands):
         group.register(sub)
     run_commands.register(sub)  # flexloads run: a study file (flexloads.study)
+    report_commands.register(sub)  # flexloads report: a results file to HTML
     return parser
 
 
