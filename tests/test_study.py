@@ -11,6 +11,7 @@ import pytest
 import xarray as xr
 
 from flexloads.cli import common, main
+from flexloads.control.lqr import lqr_gain, lqr_weights
 from flexloads.study import load_study, open_results, run_study, write_results
 from flexloads.study import schema as study_schema
 from flexloads.study.run import case_view, settings, summary
@@ -149,3 +150,93 @@ def test_run_on_the_bundled_study_writes_every_case(tmp_path, capsys) -> None:
         assert case in captured.out
     assert main(["run", "--out", str(tmp_path), "--time", "0.1", "--quiet"]) == 0
     assert capsys.readouterr().err == ""
+
+
+PAPER_PAIR = """
+name = "pair"
+model = "twinjet"
+
+[flight]
+airspeed = 250.0
+altitude = 7620.0
+
+[[case]]
+name = "literal"
+kind = "gust"
+method = "paper"
+time = 0.2
+dt = 0.01
+gust = { amplitude = 5.0, duration = 4.0 }
+
+[[case]]
+name = "short"
+kind = "gust"
+method = "paper"
+time = 0.2
+dt = 0.01
+gust = { amplitude = 5.0, gradient = 30.0 }
+"""
+
+
+def test_cases_about_one_trim_share_its_work(tmp_path, monkeypatch) -> None:
+    # Two paper-method gusts about one trim: one trim, one linearization, one build of the
+    # load rows; the zero order evaluates the forces once per integration step and once
+    # per mid-step rate, not again at the sample times (whose rates it does not use).
+    import flexloads.dynamics.eom as eom
+    import flexloads.outputs as outputs
+    import flexloads.response as response
+    import flexloads.simulate as simulate
+    import flexloads.study.run as study_run
+
+    calls = {"trim": 0, "linearize": 0, "rows": 0, "forces": 0, "nfev": 0}
+    inside = {"two_step": False}
+
+    def counted(name, function):
+        def wrapper(*args, **kwargs):
+            if name != "forces" or inside["two_step"]:  # the trim's forces apart
+                calls[name] += 1
+            return function(*args, **kwargs)
+
+        return wrapper
+
+    def two_step(*args, **kwargs):
+        inside["two_step"] = True
+        try:
+            return simulate.simulate_two_step(*args, **kwargs)
+        finally:
+            inside["two_step"] = False
+
+    def solve_ivp(*args, **kwargs):
+        solution = real_solve_ivp(*args, **kwargs)
+        calls["nfev"] += solution.nfev
+        return solution
+
+    real_solve_ivp = simulate.solve_ivp
+    monkeypatch.setattr(study_run, "trim", counted("trim", study_run.trim))
+    monkeypatch.setattr(study_run, "linearize", counted("linearize", study_run.linearize))
+    rows = counted("rows", outputs.station_load_outputs)
+    monkeypatch.setattr(study_run, "station_load_outputs", rows)
+    monkeypatch.setattr("flexloads.response.station_load_outputs", rows)
+    monkeypatch.setattr(eom, "generalized_forces", counted("forces", eom.generalized_forces))
+    monkeypatch.setattr(simulate, "solve_ivp", solve_ivp)
+    monkeypatch.setattr(response, "simulate_two_step", two_step)
+    results = run_study(load_study(_write(tmp_path, PAPER_PAIR)))
+    assert (calls["trim"], calls["linearize"], calls["rows"]) == (1, 1, 1)
+    samples = results.sizes["time"]
+    assert samples == 21
+    assert calls["forces"] == calls["nfev"] + 2 * samples  # the mid-step rates of each case
+    # The shared rows give each case the loads fly_gust gives when it builds them itself.
+    study = load_study(tmp_path / "study.toml")
+    shared = study_run.Shared()
+    for case in study.cases:
+        study_run.run_case(case, study, shared)
+        (key,) = shared.trims
+        model = shared.models[None]
+        gust, _ = study_run.gust_of(case, model, 250.0, 7620.0)
+        gain = lqr_gain(shared.linears[key].A, shared.linears[key].B,
+                        *lqr_weights(shared.linears[key].state_size, case.controller.q_rigid,
+                                     case.controller.r))  # fmt: skip
+        alone = response.fly_gust(model, shared.trims[key], shared.linears[key], gust,
+                                  results.time.values, method="paper", gain=gain,
+                                  stations=study.stations[case.name])  # fmt: skip
+        np.testing.assert_array_equal(case_view(results, case.name).load_total, alone.load_total)

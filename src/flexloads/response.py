@@ -68,6 +68,7 @@ def fly_gust(
     stations: Sequence[MonitoringStation] | None = None,
     load_method: str = "sfm",
     load_retained: int = RETAINED_DEFAULT,
+    load_outputs: StationLoadOutputs | None = None,
 ) -> xr.Dataset:
     """First-order response of the trimmed aircraft to a discrete gust.
 
@@ -99,6 +100,10 @@ def fly_gust(
         summation of forces, mode displacement or mode acceleration.
     load_retained : int, optional
         MAM: the number of retained elastic aircraft shape functions (default 18).
+    load_outputs : StationLoadOutputs, optional
+        The stations' load rows already built about this trim and linearization
+        (`flexloads.outputs.station_load_outputs`), used instead of `stations`,
+        `load_method` and `load_retained`: cases about one trim share them (~1 s each).
 
     Returns
     -------
@@ -148,11 +153,9 @@ def fly_gust(
     case.update(attrs or {})
     n = model.n_elastic
     names = model.structure.coordinate_names[6:]
-    monitored = (
-        None
-        if stations is None
-        else station_load_outputs(model, trim, linear, stations, load_method, load_retained)
-    )
+    monitored = load_outputs
+    if monitored is None and stations is not None:
+        monitored = station_load_outputs(model, trim, linear, stations, load_method, load_retained)
     # Nonlinear: the loads come from the method on the solution, not from the linear rows.
     extra = () if monitored is None or method == "nonlinear" else monitored.outputs
     outputs = output_histories(model, linear.x0, perturbation, controls, vertical, sideways,
@@ -292,6 +295,7 @@ def turbulence_dataset(
     stations: Sequence[MonitoringStation] | None = None,
     load_method: str = "sfm",
     load_retained: int = RETAINED_DEFAULT,
+    load_outputs: StationLoadOutputs | None = None,
 ) -> xr.Dataset:
     """Continuous-turbulence response of every named output (CS-25.341(b)).
 
@@ -326,6 +330,10 @@ def turbulence_dataset(
         ``load_*`` variables carry it as their ``method`` attribute.
     load_retained : int, optional
         MAM: the number of retained elastic aircraft shape functions (default 18).
+    load_outputs : StationLoadOutputs, optional
+        The stations' load rows already built about this trim and linearization
+        (`flexloads.outputs.station_load_outputs`), used instead of `stations`,
+        `load_method` and `load_retained`: cases about one trim share them (~1 s each).
 
     Raises
     ------
@@ -352,11 +360,9 @@ def turbulence_dataset(
         raise ValueError(f"direction must be vertical or lateral, got {direction!r}")
     if load_method not in LOAD_METHODS:
         raise ValueError(f"load method must be one of {LOAD_METHODS}, got {load_method!r}")
-    monitored = (
-        None
-        if stations is None
-        else station_load_outputs(model, trim, linear, stations, load_method, load_retained)
-    )
+    monitored = load_outputs
+    if monitored is None and stations is not None:
+        monitored = station_load_outputs(model, trim, linear, stations, load_method, load_retained)
     extra = () if monitored is None else monitored.outputs
     outputs = response_outputs(model, linear, gain, extra=extra)
     named = len(outputs.names) - len(extra)  # the registry's; then the station loads

@@ -269,26 +269,29 @@ def simulate_two_step(
     if not solution.success:
         raise RuntimeError(f"zero-order integration failed: {solution.message}")
 
-    def embedded(t_values: NDArray) -> tuple[NDArray, NDArray]:
+    def embedded(t_values: NDArray, with_rates: bool = True) -> tuple[NDArray, NDArray]:
+        # The rates cost one evaluation of the forces each: only the mid-step ones are used.
         states, rates = [], []
         for t in t_values:
             z = solution.sol(t)
-            dz = rigid(t, z)
             dV_r = np.linalg.solve(M_rr, z[6:12]) - trim.V[:6]
-            dV_r_dot = np.linalg.solve(M_rr, dz[6:12])
             x = np.zeros(12 + 2 * n)
             x[0:3] = z[0:3] - linear.drift[0:3] * t
             x[3:6] = z[3:6] - trim.angles
             x[6 + n :] = M[:, :6] @ dV_r
+            states.append(x)
+            if not with_rates:
+                continue
+            dz = rigid(t, z)
+            dV_r_dot = np.linalg.solve(M_rr, dz[6:12])
             xdot = np.zeros_like(x)
             xdot[0:3] = dz[0:3] - linear.drift[0:3]
             xdot[3:6] = dz[3:6]
             xdot[6 + n :] = M[:, :6] @ dV_r_dot
-            states.append(x)
             rates.append(xdot)
         return np.array(states), np.array(rates)
 
-    zero, _ = embedded(times)
+    zero, _ = embedded(times, with_rates=False)
     zero_mid, zero_rate_mid = embedded(mid)
     w = strip_gust_inputs(model, trim, wind, mid) if gust_inputs is None else gust_inputs
     forcing = zero_mid @ linear.A.T + w @ linear.E.T - zero_rate_mid
