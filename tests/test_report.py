@@ -1,0 +1,208 @@
+"""The HTML report: self-contained, and in a real browser (headless Chromium, Debian's
+package driven by selenium) every image decodes, nothing is logged as an error, and the
+tables hold the results file's numbers."""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from flexloads.cli import main
+from flexloads.report import build_report
+from flexloads.study import load_study, open_results, run_study, write_results
+from flexloads.study.run import TRIM_VARIABLES, case_view
+
+# One short gust case: the "case" layout, about 5 s to run.
+STUDY = """
+name = "small"
+model = "twinjet"
+
+[[case]]
+name = "gust_aft"
+kind = "gust"
+ea_offset = 0.03
+method = "paper"
+time = 0.3
+dt = 0.01
+gust = { gradient = 30.0 }
+"""
+CHROMIUM = "/usr/bin/chromium"
+CHROMEDRIVER = "/usr/bin/chromedriver"
+
+
+@pytest.fixture(scope="module")
+def results_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    folder = tmp_path_factory.mktemp("report")
+    path = folder / "small.toml"
+    path.write_text(STUDY, encoding="utf-8")
+    return write_results(run_study(load_study(path)), folder)
+
+
+@pytest.fixture(scope="module")
+def report_file(results_file: Path) -> Path:
+    out = results_file.with_name("report.html")
+    assert main(["report", str(results_file), "--out", str(out)]) == 0
+    return out
+
+
+def test_the_report_loads_nothing_from_outside(report_file: Path) -> None:
+    page = report_file.read_text(encoding="utf-8")
+    sources = re.findall(r'(?:src|href)="([^"]*)"', page)
+    assert sources and all(s.startswith("data:") for s in sources), sources
+    assert "http://" not in page and "https://" not in page and "@import" not in page
+    assert "url(" not in page
+
+
+def test_the_default_output_is_beside_the_results(results_file: Path, capsys) -> None:
+    assert main(["report", str(results_file)]) == 0
+    assert results_file.with_suffix(".html").is_file()
+    assert str(results_file.with_suffix(".html")) in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("content", "problem"),
+    [(None, "no such file"), (b"not netcdf", "is not a netCDF-3 results file")],
+)
+def test_a_bad_results_file_is_one_line_and_exit_2(tmp_path, capsys, content, problem) -> None:
+    path = tmp_path / "bad.nc"
+    if content is not None:
+        path.write_bytes(content)
+    assert main(["report", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and str(path) in err and problem in err
+
+
+def test_a_netcdf_file_not_from_flexloads_run_is_refused(tmp_path, capsys) -> None:
+    path = tmp_path / "other.nc"
+    xr.Dataset({"x": ("t", np.zeros(2))}).to_netcdf(path, engine="scipy")
+    assert main(["report", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "not a flexloads run results file" in err
+
+
+def test_the_model_summary_is_the_stored_models(results_file: Path) -> None:
+    # a changed model text must change the summary: the report reads the stored text
+    results = open_results(results_file)
+    heavier = results.copy()
+    text = results.attrs["model_file"]
+    assert 'name = "nose_avionics"\nmass = 239.24\n' in text
+    heavier.attrs["model_file"] = text.replace(
+        'name = "nose_avionics"\nmass = 239.24\n', 'name = "nose_avionics"\nmass = 1239.24\n'
+    )
+    plain, changed = build_report(results), build_report(heavier)
+    mass = re.compile(r"<th>mass</th><td>([^<]*)</td>")
+    assert float(mass.search(changed)[1]) == pytest.approx(
+        float(mass.search(plain)[1]) + 1000.0, rel=1e-5
+    )
+    assert "stored: " in changed and "matches the stored hash" in plain
+
+
+def _browser():
+    """A headless Chromium driven by selenium, or a skip where neither can be had."""
+    try:
+        from selenium import webdriver
+        from selenium.webdriver.chrome.service import Service
+    except ImportError:
+        if os.environ.get("CI"):
+            raise
+        pytest.skip("selenium is not installed (pip install -e .[test])")
+    if not (shutil.which(CHROMIUM) and shutil.which(CHROMEDRIVER)):
+        if os.environ.get("CI"):
+            pytest.fail(f"{CHROMIUM} or {CHROMEDRIVER} missing: .ci/run installs them")
+        pytest.skip("Debian's chromium and chromium-driver are not installed (.ci/run installs "
+                    "them: apt-get install chromium chromium-driver)")  # fmt: skip
+    options = webdriver.ChromeOptions()
+    # Debian's browser and driver named explicitly: selenium-manager downloads nothing
+    options.binary_location = CHROMIUM
+    # no network: anything the page fetched from outside would fail, and log an error
+    offline = "--host-resolver-rules=MAP * ~NOTFOUND"
+    for argument in ("--headless=new", "--no-sandbox", "--disable-gpu",
+                     "--disable-dev-shm-usage", offline):  # fmt: skip
+        options.add_argument(argument)
+    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    return webdriver.Chrome(service=Service(executable_path=CHROMEDRIVER), options=options)
+
+
+def _cells(driver, table: str) -> list[list[str]]:
+    rows = driver.execute_script(
+        "return [...document.querySelectorAll(arguments[0] + ' tbody tr')]"
+        ".map(r => [...r.children].map(c => c.textContent));",
+        f"table#{table}",
+    )
+    return [list(row) for row in rows]
+
+
+def _same(text: str, value: float) -> bool:
+    if math.isnan(value):
+        return text == "–"
+    return math.isclose(float(text), value, rel_tol=5e-6, abs_tol=1e-300)
+
+
+def _render(driver, path: Path) -> tuple[list, list]:
+    driver.get(path.resolve().as_uri())
+    images = driver.execute_script(
+        "return [...document.images].map(i => [i.complete, i.naturalWidth, i.alt]);"
+    )
+    errors = [e for e in driver.get_log("browser") if e["level"] in ("SEVERE", "ERROR")]
+    return images, errors
+
+
+def test_the_browser_checks_catch_a_broken_page(tmp_path: Path, monkeypatch) -> None:
+    # the checks below are not vacuous: a bad image and a script error are both seen
+    monkeypatch.setenv("SE_OFFLINE", "true")
+    page = tmp_path / "broken.html"
+    page.write_text('<!DOCTYPE html><html><head><link rel="icon" href="data:,"></head><body>'
+                    '<img src="data:image/png;base64,AAAA" alt="bad">'
+                    "<script>console.error('planted')</script></body></html>",
+                    encoding="utf-8")  # fmt: skip
+    driver = _browser()
+    try:
+        images, errors = _render(driver, page)
+    finally:
+        driver.quit()
+    assert images[0][1] == 0
+    assert any("planted" in e["message"] for e in errors)
+
+
+def test_the_report_in_a_real_browser(results_file: Path, report_file: Path, monkeypatch) -> None:
+    monkeypatch.setenv("SE_OFFLINE", "true")  # selenium-manager, were it asked, stays offline
+    driver = _browser()
+    try:
+        images, errors = _render(driver, report_file)
+        # one gust case at one e.a offset: response, tips and root loads, correlated loads
+        assert len(images) == 3
+        assert all(complete and width > 0 for complete, width, _ in images), images
+        assert errors == []
+
+        results = open_results(results_file)
+        one = case_view(results, "gust_aft")
+        (trim_row,) = _cells(driver, "trim")
+        assert trim_row[0] == "gust_aft"
+        expected = [float(one[f"trim_{name}"]) for name in (*TRIM_VARIABLES, "residual")]
+        assert all(_same(t, v) for t, v in zip(trim_row[1:], expected, strict=True)), trim_row
+
+        peaks = _cells(driver, "peaks-gust_aft")
+        total = one["load_total"].transpose("time", "station", "load").values
+        loads = [str(x) for x in one["load"].values]
+        stations = [str(x) for x in one["station"].values]
+        assert [row[0] for row in peaks] == stations
+        for i, row in enumerate(peaks):
+            for j in range(len(loads)):
+                column = total[:, i, j]
+                high, low = (np.nan, np.nan) if np.isnan(column).all() else (
+                    float(np.max(column)), float(np.min(column)))  # fmt: skip
+                assert _same(row[1 + 2 * j], high), (stations[i], loads[j], row[1 + 2 * j])
+                assert _same(row[2 + 2 * j], low), (stations[i], loads[j], row[2 + 2 * j])
+
+        settings = {row[0]: row[1] for row in _cells(driver, "settings")}
+        assert float(settings["ea_offset"]) == results.attrs["gust_aft__ea_offset"]
+        assert float(settings["dt"]) == results.attrs["gust_aft__dt"]
+    finally:
+        driver.quit()
