@@ -48,9 +48,16 @@ def test_modes_table_has_a_row_per_mode(capsys):
     assert len(rows) == 9 and "First W-B" in rows[6]
 
 
-def test_no_sub_command_runs_the_main_job(capsys):
-    status, out, _ = _run([], capsys)
-    assert status == 0 and "Aircraft shape functions" in out
+def test_no_sub_command_runs_the_main_job(capsys, monkeypatch):
+    # The main job is `flexloads run` on the bundled study (~15 s: tests/test_readme.py runs
+    # it for real); here only that bare `flexloads` is that command.
+    import flexloads.cli.run_commands as run_commands
+
+    seen = []
+    monkeypatch.setattr(run_commands, "_run", lambda args: seen.append(args) or 0)
+    status, _, _ = _run([], capsys)
+    assert status == 0 and len(seen) == 1
+    assert (seen[0].command, seen[0].study, seen[0].out, seen[0].time) == ("run", None, ".", None)
 
 
 def test_mass_json_gives_mass_cg_and_inertia(capsys):

@@ -3,8 +3,9 @@ every ```python block runs and prints.
 
 End to end, in-process (the console script is `flexloads.cli:main`), each in a fresh
 working directory where `examples/` is the repository's, as it is from the repository
-root where the README says to run them. The whole file takes about 25 s on one core, the
-free-aircraft closed-loop flutter sweep 10 s of it.
+root where the README says to run them. The whole file takes about 45 s on one core: the
+main job (bare `flexloads`, the full paper study) 13 s of it, the free-aircraft closed-loop
+flutter sweep 10 s.
 """
 
 from __future__ import annotations

@@ -41,7 +41,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = CommandParser(
         prog="flexloads",
         description="Dynamic response and structural loads of a flexible aircraft. "
-        f"With no sub-command: the modes of the bundled {DEFAULT_MODEL!r} model.",
+        "With no sub-command: the main job, `flexloads run` on the bundled paper study "
+        "(the reference paper's Sec. IV example; results to ./paper_study.nc).",
     )
     parser.add_argument("--version", action="version", version=f"flexloads {__version__}")
     sub = parser.add_subparsers(dest="command", parser_class=CommandParser)
@@ -97,7 +98,7 @@ def _main(argv: Sequence[str] | None) -> int:
     except SystemExit as exc:  # --help, --version, or a bad option (one line printed)
         return exc.code if isinstance(exc.code, int) else EXIT_BAD_INPUT
     if args.command is None:
-        args = parser.parse_args(["modes"])
+        args = parser.parse_args(["run"])  # the main job: the bundled paper study
     try:
         check_options(args)
         return args.run(args)
