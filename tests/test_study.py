@@ -13,6 +13,7 @@ import xarray as xr
 from flexloads.cli import common, main
 from flexloads.control.lqr import lqr_gain, lqr_weights
 from flexloads.study import load_study, open_results, run_study, write_results
+from flexloads.study import run as study_run
 from flexloads.study import schema as study_schema
 from flexloads.study.run import case_view, settings, summary
 
@@ -240,3 +241,38 @@ def test_cases_about_one_trim_share_its_work(tmp_path, monkeypatch) -> None:
                                   results.time.values, method="paper", gain=gain,
                                   stations=study.stations[case.name])  # fmt: skip
         np.testing.assert_array_equal(case_view(results, case.name).load_total, alone.load_total)
+
+
+def test_rerunning_the_stored_settings_gives_the_same_numbers(two_cases, tmp_path) -> None:
+    # The results file alone (its model text and each case's settings_json) runs again to
+    # the same numbers: nothing that made them lives outside the file.
+    _, results = two_cases
+    back = open_results(write_results(results, tmp_path / "first"))
+    rebuilt = study_run.study_from_results(back, tmp_path / "rebuilt")
+    assert rebuilt.model_path.parent == tmp_path / "rebuilt"
+    assert [c.name for c in rebuilt.cases] == back.attrs["cases"].split(",")
+    again = open_results(write_results(run_study(rebuilt), tmp_path / "second"))
+    assert set(again.data_vars) == set(back.data_vars)
+    for name in back.data_vars:
+        if back[name].dtype.kind == "f":
+            scale = float(np.nanmax(np.abs(back[name].values), initial=0.0))
+            np.testing.assert_allclose(again[name].values, back[name].values, rtol=1e-12,
+                                       atol=1e-12 * scale, err_msg=name)  # fmt: skip
+    assert study_run.settings(again) == study_run.settings(back)
+    assert again.attrs["model_sha256"] == back.attrs["model_sha256"]
+
+
+def test_settings_round_trip_through_case_tables(tmp_path) -> None:
+    # Booleans stay booleans in settings_json; a CS-25 gust stores no unused amplitude.
+    text = TWO_CASES.replace("gust = { amplitude = 5.0, gradient = 30.0 }",
+                             "gust = { cs25 = true, gradient = 60.0 }\n"
+                             "controller = { lqr = false }")  # fmt: skip
+    study = load_study(_write(tmp_path, text))
+    for case in study.cases:
+        stored = study_run.case_settings(case, study)
+        assert stored["controller_lqr"] is (case.name != "gust_aft")
+        table = study_run.case_from_settings(case.name, stored)
+        again = study_schema.Case.model_validate(table)
+        airspeed, altitude = study.condition(case)
+        assert again == case.model_copy(update={"airspeed": airspeed, "altitude": altitude})
+    assert "gust_amplitude" not in study_run.case_settings(study.cases[0], study)

@@ -169,6 +169,25 @@ def write_netcdf(dataset: xr.Dataset, path: str | Path) -> Path:
     return path
 
 
+def open_results(path: str | Path) -> xr.Dataset:
+    """Read a results file back, fully in memory (the file is closed on return).
+
+    Parameters
+    ----------
+    path : str or Path
+        A netCDF file `write_netcdf` wrote: a study's results (`flexloads.study`,
+        docs/studies.md, "The results file") or a single command's.
+
+    Returns
+    -------
+    xarray.Dataset
+        Its Dataset, variables and attributes as written; of a study's results,
+        ``flexloads.study.run.settings(dataset)`` gives each case's settings.
+    """
+    with xr.open_dataset(path, engine="scipy") as opened:
+        return opened.load()
+
+
 def linear_model_dataset(
     linear: LinearModel,
     coordinate_names: list[str] | tuple[str, ...],

@@ -4,7 +4,8 @@
 the flight model, trim and linearization between cases of the same e.a offset and flight
 condition (computed once), and `study_dataset` gathers the cases into one Dataset with
 the study's provenance (docs/studies.md, "The results file"). `write_results` writes it
-atomically, `open_results` reads it back.
+atomically; `flexloads.results.open_results` reads it back (imported here under the
+same name).
 """
 
 from __future__ import annotations
@@ -37,14 +38,17 @@ from flexloads.model import ModelError
 from flexloads.model.variants import with_elastic_axis_offset
 from flexloads.outputs import STATION_LOADS, StationLoadOutputs, station_load_outputs
 from flexloads.response import fly_gust, turbulence_dataset
-from flexloads.results import station_coordinates, write_netcdf
+from flexloads.results import open_results, station_coordinates, write_netcdf
 from flexloads.structure import StructureError, build_structure
-from flexloads.study.schema import Case, StudyFile
+from flexloads.study.schema import Case, StudyFile, study_from_document
 
 Progress = Callable[[int, int, str, str], None]
 # Separates a case's name from a variable's in the prefixed layout (case names hold no "__"
 # at their end only by chance, so the separator is doubled: NAME_PATTERN allows single "_").
 SEPARATOR = "__"
+__all__ = ["Shared", "case_from_settings", "case_settings", "case_view", "gust_of",
+           "open_results", "run_case", "run_study", "settings", "study_dataset",
+           "study_from_results", "summary", "write_results"]  # fmt: skip
 TRIM_VARIABLES = {"pitch": "deg", "elevator": "deg", "throttle": "1", "bank": "deg",
                   "aileron": "deg", "rudder": "deg", "flight_path": "deg"}  # fmt: skip
 
@@ -263,21 +267,27 @@ def run_study(study: StudyFile, progress: Progress | None = None) -> xr.Dataset:
 
 
 def _flat(prefix: str, value: Any, out: dict[str, Any]) -> None:
-    # Settings as netCDF attributes: numbers, strings, bools as 0/1, tuples as arrays.
+    # Nested settings as flat JSON values: tables joined by "_", None left out.
     if isinstance(value, dict):
         for key, item in value.items():
             _flat(f"{prefix}_{key}" if prefix else key, item, out)
     elif value is None:
         return
-    elif isinstance(value, bool):
-        out[prefix] = int(value)
     elif isinstance(value, list | tuple):
-        if all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
-            out[prefix] = np.asarray(value, dtype=float)
-        else:
-            out[prefix] = ",".join(str(v) for v in value)
+        out[prefix] = list(value)
     else:
         out[prefix] = value
+
+
+def _attribute(value: Any) -> Any:
+    # A setting as a netCDF attribute: bools as 0/1, numbers' lists as arrays.
+    if isinstance(value, bool):
+        return int(value)
+    if isinstance(value, list):
+        if all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
+            return np.asarray(value, dtype=float)
+        return ",".join(str(v) for v in value)
+    return value
 
 
 def case_settings(case: Case, study: StudyFile) -> dict[str, Any]:
@@ -293,22 +303,86 @@ def case_settings(case: Case, study: StudyFile) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``kind``, ``airspeed`` (m/s TAS), ``altitude`` (m), ``ea_offset`` (m, where
-        given), ``controller_lqr`` (0/1), ``controller_q_rigid``, ``controller_r``, and by
-        kind ``method``, ``time``, ``dt`` (s), ``gust_*`` or ``turbulence_*``; a key left
-        at None is absent.
+        JSON values: ``kind``, ``airspeed`` (m/s TAS), ``altitude`` (m), ``ea_offset``
+        (m, where given), ``controller_lqr`` (bool), ``controller_q_rigid``,
+        ``controller_r`` (4 numbers), ``stations`` (names, where given), and by kind
+        ``method``, ``time``, ``dt`` (s), ``gust_*`` or ``turbulence_*``; a key left at
+        None is absent, and so is a CS-25 gust's unused ``gust_amplitude``.
+        `case_from_settings` turns them back into the case.
     """
-    data = case.model_dump(mode="python")
+    data = case.model_dump(mode="json")
     data.pop("name")
     data["airspeed"], data["altitude"] = study.condition(case)
     if case.kind != "gust":
         for key in ("gust", "method", "time", "dt"):
             data.pop(key)
+    elif case.gust.cs25:
+        data["gust"].pop("amplitude")  # U_ds is CS-25's: the amplitude is not used
     if case.kind != "turbulence":
         data.pop("turbulence")
     out: dict[str, Any] = {}
     _flat("", data, out)
     return out
+
+
+def case_from_settings(name: str, stored: dict[str, Any]) -> dict[str, Any]:
+    """A case's ``[[case]]`` table rebuilt from its flat settings (`case_settings`).
+
+    Parameters
+    ----------
+    name : str
+        The case's name.
+    stored : dict
+        Its settings as a results file stores them (``settings(dataset)[name]``).
+
+    Returns
+    -------
+    dict
+        The table, nested as a study file writes it (``controller``, ``gust``,
+        ``turbulence`` sub-tables), for `flexloads.study.schema.study_from_document`.
+    """
+    table: dict[str, Any] = {"name": name}
+    for key, value in stored.items():
+        group, _, rest = key.partition("_")
+        if group in ("controller", "gust", "turbulence") and rest:
+            table.setdefault(group, {})[rest] = value
+        else:
+            table[key] = value
+    return table
+
+
+def study_from_results(dataset: xr.Dataset, folder: str | Path) -> StudyFile:
+    """The study a results Dataset was made by, from what the file stores alone.
+
+    The model file's text (``model_file``) is written to ``FOLDER/<model name>.toml``,
+    and every case is rebuilt from its stored settings (``settings_json``), so that the
+    study runs again without the original files.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        A study's results (`open_results`).
+    folder : str or Path
+        Where the model file is written (made if missing).
+
+    Returns
+    -------
+    StudyFile
+        The study: its cases in the stored order, each with its stored settings.
+    """
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    model = folder / f"{dataset.attrs['model_name']}.toml"
+    model.write_text(dataset.attrs["model_file"], encoding="utf-8")
+    every = settings(dataset)
+    document = {
+        "name": dataset.attrs["study_name"],
+        "description": dataset.attrs.get("study_description", ""),
+        "model": model.name,
+        "case": [case_from_settings(n, every[n]) for n in dataset.attrs["cases"].split(",")],
+    }
+    source = f"{dataset.attrs['study_name']} (stored settings)"
+    return study_from_document(document, dataset.attrs["study_file"], source, folder)
 
 
 def _stackable(datasets: list[xr.Dataset]) -> bool:
@@ -367,10 +441,9 @@ def study_dataset(study: StudyFile, results: dict[str, xr.Dataset]) -> xr.Datase
         if case.name not in results:
             continue
         one = case_settings(case, study)
-        settings[case.name] = {k: (v.tolist() if isinstance(v, np.ndarray) else v)
-                               for k, v in one.items()}  # fmt: skip
+        settings[case.name] = one
         for key, value in one.items():
-            attrs[f"{case.name}{SEPARATOR}{key}"] = value
+            attrs[f"{case.name}{SEPARATOR}{key}"] = _attribute(value)
         own = results[case.name].attrs
         for key, target in (("case", "description"), ("control", "control"),
                             ("method", "method")):  # fmt: skip
@@ -431,23 +504,6 @@ def write_results(dataset: xr.Dataset, folder: str | Path) -> Path:
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     return write_netcdf(dataset, folder / f"{dataset.attrs['study_name']}.nc")
-
-
-def open_results(path: str | Path) -> xr.Dataset:
-    """Read a study's results file back, fully in memory (the file is closed).
-
-    Parameters
-    ----------
-    path : str or Path
-        A file `write_results` wrote.
-
-    Returns
-    -------
-    xarray.Dataset
-        Its Dataset; ``settings(dataset)`` gives each case's settings.
-    """
-    with xr.open_dataset(path, engine="scipy") as opened:
-        return opened.load()
 
 
 def settings(dataset: xr.Dataset) -> dict[str, dict[str, Any]]:

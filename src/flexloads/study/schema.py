@@ -309,6 +309,37 @@ def parse_study(text: str, source: str, folder: Path, default_name: str = "study
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ModelError(source, "", f"not valid TOML: {exc}") from None
+    return study_from_document(data, text, source, folder, default_name)
+
+
+def study_from_document(
+    data: dict[str, Any], text: str, source: str, folder: Path, default_name: str = "study"
+) -> StudyFile:
+    """Validate a study given as a parsed document (the TOML file's tables as a dict).
+
+    Parameters
+    ----------
+    data : dict
+        The document: ``name``, ``description``, ``model``, ``[flight]``, ``[[case]]``.
+    text : str
+        The study file's text, kept as its provenance.
+    source : str
+        Name to report in errors.
+    folder : Path
+        Folder that a relative model path is taken from.
+    default_name : str, optional
+        The study's name when it has no ``name`` key.
+
+    Returns
+    -------
+    StudyFile
+        The validated study.
+
+    Raises
+    ------
+    ModelError
+        For the first problem, as one line.
+    """
     study = validate_document(Study, data, source)
     seen: set[str] = set()
     for case in study.case:
