@@ -13,6 +13,7 @@ an interrupt never leaves one behind.
 
 from __future__ import annotations
 
+import os
 import signal
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -29,6 +30,9 @@ _UNSAFE = frozenset({"__del__", "finalize.__call__", "finalize._exitfunc"})
 _UNSAFE_FILES = frozenset(
     {"<frozen importlib._bootstrap>", "<frozen importlib._bootstrap_external>"}
 )
+# pydantic: an exception raised in a Python callback it runs (a validator, a serializer)
+# comes out wrapped in its own error (PydanticSerializationError), not as `Interrupted`.
+_UNSAFE_PACKAGES = (f"{os.sep}pydantic{os.sep}",)
 
 _pending: int | None = None
 _deferring = 0  # depth of `deferred` blocks: the handler records instead of raising
@@ -71,6 +75,8 @@ def _in_finalizer(frame: FrameType | None) -> bool:
         if code.co_name in _UNSAFE or code.co_qualname in _UNSAFE:
             return True
         if code.co_filename in _UNSAFE_FILES:
+            return True
+        if any(package in code.co_filename for package in _UNSAFE_PACKAGES):
             return True
         frame = frame.f_back
     return False
