@@ -107,6 +107,7 @@ BAD = {
     "gust key on a trim": ('stations = ["right_wing@root"]', "time = 2.0", "case[trim_aft]"),
     "fg without cs25": ("30.0 }", "30.0, fg = 0.5 }", "case[gust_aft].gust"),
     "boolean number": ("time = 1.0", "time = true", "case[gust_aft].time"),
+    "no stations": ('["right_wing@root"]', "[]", "case[trim_aft].stations"),
 }
 
 

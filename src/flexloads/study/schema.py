@@ -154,7 +154,8 @@ class Case(_Table):
     turbulence: Turbulence = Turbulence()
     time: float = _range(SIMULATED_TIME, 8.0, low_open=True)
     dt: float = _range(TIME_STEP, 0.005)
-    stations: tuple[str, ...] | None = None
+    # None: the default stations; an empty list would leave the loads nothing to carry.
+    stations: tuple[str, ...] | None = Field(None, min_length=1)
 
     @field_validator("kind", mode="before")
     @classmethod
