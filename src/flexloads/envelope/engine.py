@@ -1,0 +1,266 @@
+"""The batched gust-case engine: all 1-cosine cases of one flight point advance together.
+
+The linear closed loop δẋ = (A − B G) δx + E w is discretized once, exactly for inputs held
+over each step (`flexloads.simulate.discretize`), the input sampled at the middle of the
+step as `flexloads.response.fly_gust` does. The states of the whole batch form one
+(n_states, n_solutions) array, so each step is one matrix–matrix product. The strip gust
+inputs come from the penetration delays by broadcasting over (time, strip, case) in blocks
+of steps; the outputs y = C δx + F w (D closed into C, `flexloads.outputs.response_outputs`)
+are matrix products of each block and are reduced at once to running extremes: memory grows
+with cases × outputs, not with time.
+
+Linearity: cases that differ only in amplitude (and sign) share one solution — the engine
+solves each distinct (gradient, front, direction) at unit amplitude and scales the
+extremes, a negative amplitude swapping max and min.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from flexloads.dynamics.eom import FlightModel
+from flexloads.dynamics.kinematics import rotation_to_body
+from flexloads.dynamics.linearize import LinearModel
+from flexloads.dynamics.trim import TrimResult
+from flexloads.gust import OneMinusCosineGust
+from flexloads.outputs import OutputMatrix, StationLoadOutputs, response_outputs
+from flexloads.simulate import discretize
+
+# Elements of the largest temporary array of a block (steps × rows × solutions): ~32 MB.
+BLOCK_ELEMENTS = 4_000_000
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """Extremes of every output over every gust case of one flight point.
+
+    Attributes
+    ----------
+    names, units : tuple of str
+        The outputs (`flexloads.outputs.OutputMatrix`), station loads ``load/<station>/<load>``
+        among them; m of them.
+    times : ndarray, shape (k,)
+        Sample times (s).
+    maximum, minimum : ndarray, shape (n_cases, m)
+        Largest and smallest value of each output over the samples, per case (output units;
+        the increment about the trim).
+    index_of_max, index_of_min : ndarray of int, shape (n_cases, m)
+        The sample of each extreme (the first, on a tie).
+    solution : ndarray of int, shape (n_cases,)
+        The distinct solution each case is scaled from (0 … n_solutions − 1).
+    source : ndarray of int, shape (n_solutions,)
+        For each distinct solution, the first case that asked for it.
+    """
+
+    names: tuple[str, ...]
+    units: tuple[str, ...]
+    times: NDArray[np.float64]
+    maximum: NDArray[np.float64]
+    minimum: NDArray[np.float64]
+    index_of_max: NDArray[np.int_]
+    index_of_min: NDArray[np.int_]
+    solution: NDArray[np.int_]
+    source: NDArray[np.int_]
+
+    @property
+    def shared(self) -> NDArray[np.bool_]:
+        """Per case, shape (n_cases,): True where its extremes are another case's scaled."""
+        return self.source[self.solution] != np.arange(len(self.solution))
+
+    @property
+    def n_solutions(self) -> int:
+        """How many distinct solutions the batch advanced."""
+        return len(self.source)
+
+    @property
+    def time_of_max(self) -> NDArray[np.float64]:
+        """Time (s) of each maximum, shape (n_cases, m)."""
+        return self.times[self.index_of_max]
+
+    @property
+    def time_of_min(self) -> NDArray[np.float64]:
+        """Time (s) of each minimum, shape (n_cases, m)."""
+        return self.times[self.index_of_min]
+
+
+def run_gust_batch(
+    model: FlightModel,
+    trim: TrimResult,
+    linear: LinearModel,
+    gusts: Sequence[OneMinusCosineGust],
+    times: NDArray[np.float64],
+    gain: NDArray[np.float64] | None = None,
+    outputs: OutputMatrix | None = None,
+    load_outputs: StationLoadOutputs | None = None,
+    block_elements: int = BLOCK_ELEMENTS,
+) -> BatchResult:
+    """Extremes of the outputs of many 1-cosine gust cases about one trim, all at once.
+
+    The same linear response as ``fly_gust(..., method="direct")`` case by case.
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model.
+    trim : TrimResult
+        The trimmed state.
+    linear : LinearModel
+        Its linearization.
+    gusts : sequence of OneMinusCosineGust
+        The cases (n_cases ≥ 1), vertical or lateral.
+    times : ndarray, shape (k,)
+        Equally spaced sample times from 0 (s), k ≥ 2.
+    gain : ndarray, shape (4, 12 + 2n), optional
+        LQR gain G, δu = −G δx; default open loop.
+    outputs : OutputMatrix, optional
+        The outputs to reduce; default `response_outputs(model, linear, gain, extra)` with
+        the station loads of `load_outputs` as `extra`. Its D must be closed into C (as
+        `response_outputs` returns it with a gain).
+    load_outputs : StationLoadOutputs, optional
+        Station load rows (`flexloads.outputs.station_load_outputs`) for the default
+        `outputs`.
+    block_elements : int, optional
+        Largest temporary array of a block of steps, in elements (memory, not results).
+
+    Returns
+    -------
+    BatchResult
+        Per case and output the max and min and their samples; which cases shared.
+
+    Raises
+    ------
+    ValueError
+        With no gust, fewer than two samples, or unequal steps.
+    """
+    if len(gusts) == 0:
+        raise ValueError("run_gust_batch needs at least one gust")
+    times = np.asarray(times, dtype=float)
+    if times.ndim != 1 or len(times) < 2:
+        raise ValueError("times must be a 1-D array of at least two samples")
+    dt = float(times[1] - times[0])
+    if not (dt > 0.0 and np.allclose(np.diff(times), dt, rtol=1e-9, atol=0.0)):
+        raise ValueError("times must be equally spaced and increasing")
+    if outputs is None:
+        extra = () if load_outputs is None else load_outputs.outputs
+        outputs = response_outputs(model, linear, gain, extra=extra)
+    G = np.zeros((4, linear.state_size)) if gain is None else np.asarray(gain, dtype=float)
+    closed = linear.A - linear.B @ G
+
+    # Distinct solutions: amplitude and sign scale a solution of the linear system.
+    keys: dict[tuple[float, float, str], int] = {}
+    solution = np.empty(len(gusts), dtype=int)
+    source: list[int] = []
+    for i, gust in enumerate(gusts):
+        key = (float(gust.gradient), float(gust.front), gust.direction)
+        if key not in keys:
+            keys[key] = len(source)
+            source.append(i)
+        solution[i] = keys[key]
+    distinct = list(keys)
+
+    m = len(outputs.names)
+    unit_max = np.empty((len(distinct), m))
+    unit_min = np.empty((len(distinct), m))
+    unit_arg_max = np.empty((len(distinct), m), dtype=int)
+    unit_arg_min = np.empty((len(distinct), m), dtype=int)
+    x_path, speed = _penetration(model, trim)
+    for direction in ("vertical", "lateral"):
+        chosen = [j for j, key in enumerate(distinct) if key[2] == direction]
+        if not chosen:
+            continue
+        lateral = direction == "lateral"
+        E = linear.E_lateral if lateral else linear.E
+        F = outputs.F_lateral if lateral else outputs.F
+        Phi, Gamma = discretize(closed, E, dt)
+        gradients = np.array([distinct[j][0] for j in chosen])
+        fronts = np.array([distinct[j][1] for j in chosen])
+        extremes = _advance(Phi, Gamma, outputs.C, F, times, x_path, speed, gradients,
+                            fronts, block_elements)  # fmt: skip
+        unit_max[chosen], unit_arg_max[chosen], unit_min[chosen], unit_arg_min[chosen] = extremes
+
+    amplitude = np.array([float(g.amplitude) for g in gusts])[:, None]
+    up = amplitude >= 0.0
+    # A negative amplitude turns the unit solution upside down: its min becomes the max.
+    maximum = np.where(up, amplitude * unit_max[solution], amplitude * unit_min[solution])
+    minimum = np.where(up, amplitude * unit_min[solution], amplitude * unit_max[solution])
+    index_of_max = np.where(up, unit_arg_max[solution], unit_arg_min[solution])
+    index_of_min = np.where(up, unit_arg_min[solution], unit_arg_max[solution])
+    return BatchResult(names=tuple(outputs.names), units=tuple(outputs.units), times=times,
+                       maximum=maximum, minimum=minimum, index_of_max=index_of_max,
+                       index_of_min=index_of_min, solution=solution,
+                       source=np.array(source, dtype=int))  # fmt: skip
+
+
+def _penetration(model: FlightModel, trim: TrimResult) -> tuple[NDArray[np.float64], float]:
+    # The inertial x of each strip at t = 0 and the speed along x: a strip meets the frozen
+    # field at s = x_k + V_x t − front, i.e. with the delay τ_k = (max x − x_k) / V_x —
+    # the same positions `flexloads.dynamics.gust_inputs.strip_gust_inputs` evaluates.
+    C = rotation_to_body(trim.angles)
+    inertial = (model.strips.position + model.strips.Phi @ trim.q) @ C
+    velocity = C.T @ trim.V[0:3]
+    return inertial[:, 0], float(velocity[0])
+
+
+def _unit_gusts(
+    t: NDArray[np.float64],
+    delays: NDArray[np.float64],
+    lead: float,
+    speed: float,
+    gradients: NDArray[np.float64],
+    fronts: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    # Unit 1-cosine at every (time, strip, case) of a block: s = V_x (t − τ_k) + max x − front.
+    s = speed * (t[:, None, None] - delays[None, :, None]) + (lead - fronts)[None, None, :]
+    H = gradients[None, None, :]
+    inside = (s >= 0.0) & (s <= 2.0 * H)
+    return np.where(inside, 0.5 * (1.0 - np.cos(np.pi * s / H)), 0.0)
+
+
+def _advance(
+    Phi: NDArray[np.float64],
+    Gamma: NDArray[np.float64],
+    C: NDArray[np.float64],
+    F: NDArray[np.float64],
+    times: NDArray[np.float64],
+    x_path: NDArray[np.float64],
+    speed: float,
+    gradients: NDArray[np.float64],
+    fronts: NDArray[np.float64],
+    block_elements: int,
+) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    # Unit-amplitude solutions of one direction, each a column; returns (c, m) extremes.
+    n, c, m = Phi.shape[0], len(gradients), C.shape[0]
+    lead = float(x_path.max())
+    delays = (lead - x_path) / speed
+    dt = float(times[1] - times[0])
+    steps = max(1, block_elements // (max(m, n, len(x_path)) * c))
+    x = np.zeros((n, c))
+    best_max = np.full((m, c), -np.inf)
+    best_min = np.full((m, c), np.inf)
+    arg_max = np.zeros((m, c), dtype=int)
+    arg_min = np.zeros((m, c), dtype=int)
+    states = np.empty((min(steps, len(times)), n, c))
+    for start in range(0, len(times), steps):
+        t = times[start : start + steps]
+        b = len(t)
+        forced = Gamma @ _unit_gusts(t + dt / 2, delays, lead, speed, gradients, fronts)
+        for j in range(b):
+            states[j] = x
+            x = Phi @ x + forced[j]
+        sampled = _unit_gusts(t, delays, lead, speed, gradients, fronts)
+        y = C @ states[:b] + F @ sampled  # (b, m, c)
+        block_arg = y.argmax(axis=0)
+        block_max = np.take_along_axis(y, block_arg[None], axis=0)[0]
+        better = block_max > best_max  # strict: the first sample of a tie is kept
+        best_max = np.where(better, block_max, best_max)
+        arg_max = np.where(better, block_arg + start, arg_max)
+        block_arg = y.argmin(axis=0)
+        block_min = np.take_along_axis(y, block_arg[None], axis=0)[0]
+        better = block_min < best_min
+        best_min = np.where(better, block_min, best_min)
+        arg_min = np.where(better, block_arg + start, arg_min)
+    return best_max.T, arg_max.T, best_min.T, arg_min.T
