@@ -133,3 +133,37 @@ def test_bad_times_are_refused(twinjet_model, twinjet_trim, twinjet_linear):
     with pytest.raises(ValueError, match="equally spaced"):
         run_gust_batch(twinjet_model, twinjet_trim, twinjet_linear,
                        [OneMinusCosineGust(5.0, 20.0)], np.array([0.0, 0.1, 0.3]))  # fmt: skip
+
+
+def test_cases_out_of_order_and_idle_chunks_match_each_case_alone(
+    twinjet_model, twinjet_trim, twinjet_linear
+):
+    # More cases than one chunk of columns, shuffled, with fronts far enough apart that some
+    # chunks have no gust on the aircraft in some blocks: each case's extremes are those of
+    # the case run alone (its inputs formed with no other case beside it).
+    from flexloads.envelope.engine import CHUNK
+
+    rng = np.random.default_rng(13)
+    count = CHUNK + 9
+    gradients = rng.uniform(9.0, 107.0, count)
+    fronts = rng.choice([0.0, -150.0, -300.0], count)
+    gusts = [OneMinusCosineGust(5.0, h, front=f) for h, f in zip(gradients, fronts, strict=True)]
+    batch = run_gust_batch(twinjet_model, twinjet_trim, twinjet_linear, gusts, TIMES,
+                           block_elements=15_000)  # fmt: skip
+    # Scales as in _scales: an output's peak over the batch, or its unit's for noise.
+    peaks = np.maximum(np.abs(batch.maximum), np.abs(batch.minimum)).max(axis=0)
+    units = np.array(batch.units)
+    unit_peak = np.array([peaks[units == u].max() for u in units])
+    scale = np.maximum(np.where(peaks > NOISE * unit_peak, peaks, unit_peak), FLOOR)
+    for i in rng.choice(count, 4, replace=False):
+        alone = run_gust_batch(twinjet_model, twinjet_trim, twinjet_linear, [gusts[i]], TIMES)
+        assert np.all(np.abs(batch.maximum[i] - alone.maximum[0]) <= 1e-12 * scale)
+        assert np.all(np.abs(batch.minimum[i] - alone.minimum[0]) <= 1e-12 * scale)
+    # A gust that starts 300 m ahead reaches the aircraft only after 1.2 s.
+    late = np.flatnonzero(fronts == -300.0)[0]
+    dataset = fly_gust(twinjet_model, twinjet_trim, twinjet_linear, gusts[late], TIMES)
+    scales = _scales(dataset, batch.names, batch.units)
+    for j, name in enumerate(batch.names):
+        history = _history(dataset, name)
+        assert abs(batch.maximum[late, j] - history.max()) <= 1e-10 * scales[j], name
+        assert abs(batch.minimum[late, j] - history.min()) <= 1e-10 * scales[j], name

@@ -32,6 +32,8 @@ from flexloads.simulate import discretize
 
 # Elements of the largest temporary array of a block (steps × rows × solutions): ~32 MB.
 BLOCK_ELEMENTS = 4_000_000
+# Cases whose gust inputs are formed together (columns of one matrix product).
+CHUNK = 64
 
 
 @dataclass(frozen=True)
@@ -220,6 +222,23 @@ def _unit_gusts(
     return np.where(inside, 0.5 * (1.0 - np.cos(np.pi * s / H)), 0.0)
 
 
+def _touched(
+    first: float,
+    last: float,
+    lead: float,
+    speed: float,
+    latest: float,
+    gradients: NDArray[np.float64],
+    fronts: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    # Cases with 0 ≤ s ≤ 2H at some strip for some t in [first, last]: the foremost strip
+    # (delay 0) is the first in, the last one (delay `latest`) the last out. A margin of
+    # 1e-6 m only admits cases whose inputs are computed to zero anyway.
+    s_first_in = speed * last + lead - fronts
+    s_last_out = speed * (first - latest) + lead - fronts
+    return (s_first_in >= -1e-6) & (s_last_out <= 2.0 * gradients + 1e-6)
+
+
 def _advance(
     Phi: NDArray[np.float64],
     Gamma: NDArray[np.float64],
@@ -238,21 +257,36 @@ def _advance(
     delays = (lead - x_path) / speed
     dt = float(times[1] - times[0])
     steps = max(1, block_elements // (max(m, n, len(x_path)) * c))
+    # Columns in order of the gust's arrival and length, in fixed chunks: a chunk's inputs
+    # and products are formed only in blocks where one of its gusts touches a strip (a short
+    # gust is over within a fraction of the span), always for the whole chunk, so that a
+    # column's rounding does not depend on the blocks.
+    order = np.lexsort((gradients, fronts))
+    gradients, fronts = gradients[order], fronts[order]
+    chunks = [slice(lo, min(lo + CHUNK, c)) for lo in range(0, c, CHUNK)]
+    latest = float(delays.max())
     x = np.zeros((n, c))
     best_max = np.full((m, c), -np.inf)
     best_min = np.full((m, c), np.inf)
     arg_max = np.zeros((m, c), dtype=int)
     arg_min = np.zeros((m, c), dtype=int)
     states = np.empty((min(steps, len(times)), n, c))
+    forced = np.zeros((min(steps, len(times)), n, c))
     for start in range(0, len(times), steps):
         t = times[start : start + steps]
         b = len(t)
-        forced = Gamma @ _unit_gusts(t + dt / 2, delays, lead, speed, gradients, fronts)
+        touched = _touched(t[0], t[-1] + dt, lead, speed, latest, gradients, fronts)
+        busy = [k for k in chunks if touched[k].any()]
+        forced[:b] = 0.0
+        for k in busy:
+            forced[:b, :, k] = Gamma @ _unit_gusts(t + dt / 2, delays, lead, speed,
+                                                   gradients[k], fronts[k])  # fmt: skip
         for j in range(b):
             states[j] = x
             x = Phi @ x + forced[j]
-        sampled = _unit_gusts(t, delays, lead, speed, gradients, fronts)
-        y = C @ states[:b] + F @ sampled  # (b, m, c)
+        y = C @ states[:b]  # (b, m, c)
+        for k in busy:
+            y[:, :, k] += F @ _unit_gusts(t, delays, lead, speed, gradients[k], fronts[k])
         block_arg = y.argmax(axis=0)
         block_max = np.take_along_axis(y, block_arg[None], axis=0)[0]
         better = block_max > best_max  # strict: the first sample of a tie is kept
@@ -263,4 +297,5 @@ def _advance(
         better = block_min < best_min
         best_min = np.where(better, block_min, best_min)
         arg_min = np.where(better, block_arg + start, arg_min)
-    return best_max.T, arg_max.T, best_min.T, arg_min.T
+    back = np.argsort(order)
+    return best_max.T[back], arg_max.T[back], best_min.T[back], arg_min.T[back]
