@@ -16,7 +16,7 @@ extremes, a negative amplitude swapping max and min.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,6 +34,8 @@ from flexloads.simulate import discretize
 BLOCK_ELEMENTS = 4_000_000
 # Cases whose gust inputs are formed together (columns of one matrix product).
 CHUNK = 64
+# Steps of one block at most: short blocks let a chunk skip the steps its gust is away.
+MAX_STEPS = 25
 
 
 @dataclass(frozen=True)
@@ -222,6 +224,25 @@ def _unit_gusts(
     return np.where(inside, 0.5 * (1.0 - np.cos(np.pi * s / H)), 0.0)
 
 
+def _running_extreme(
+    y: NDArray[np.float64],
+    start: int,
+    best: NDArray[np.float64],
+    arg: NDArray[np.int_],
+    reduce: Callable[..., NDArray[np.float64]],
+    beats: np.ufunc,
+) -> tuple[NDArray[np.float64], NDArray[np.int_]]:
+    # The block's extreme by a contiguous reduction, its first sample found going back over
+    # the steps (argmax along the step axis is several times slower); `beats` strict, so the
+    # first sample of a tie across blocks is kept.
+    block = reduce(y, axis=0)
+    index = np.zeros(block.shape, dtype=int)
+    for j in range(len(y) - 1, -1, -1):
+        index[y[j] == block] = j
+    better = beats(block, best)
+    return np.where(better, block, best), np.where(better, index + start, arg)
+
+
 def _touched(
     first: float,
     last: float,
@@ -256,7 +277,7 @@ def _advance(
     lead = float(x_path.max())
     delays = (lead - x_path) / speed
     dt = float(times[1] - times[0])
-    steps = max(1, block_elements // (max(m, n, len(x_path)) * c))
+    steps = max(1, min(MAX_STEPS, block_elements // (max(m, n, len(x_path)) * c)))
     # Columns in order of the gust's arrival and length, in fixed chunks: a chunk's inputs
     # and products are formed only in blocks where one of its gusts touches a strip (a short
     # gust is over within a fraction of the span), always for the whole chunk, so that a
@@ -287,15 +308,7 @@ def _advance(
         y = C @ states[:b]  # (b, m, c)
         for k in busy:
             y[:, :, k] += F @ _unit_gusts(t, delays, lead, speed, gradients[k], fronts[k])
-        block_arg = y.argmax(axis=0)
-        block_max = np.take_along_axis(y, block_arg[None], axis=0)[0]
-        better = block_max > best_max  # strict: the first sample of a tie is kept
-        best_max = np.where(better, block_max, best_max)
-        arg_max = np.where(better, block_arg + start, arg_max)
-        block_arg = y.argmin(axis=0)
-        block_min = np.take_along_axis(y, block_arg[None], axis=0)[0]
-        better = block_min < best_min
-        best_min = np.where(better, block_min, best_min)
-        arg_min = np.where(better, block_arg + start, arg_min)
+        best_max, arg_max = _running_extreme(y, start, best_max, arg_max, np.max, np.greater)
+        best_min, arg_min = _running_extreme(y, start, best_min, arg_min, np.min, np.less)
     back = np.argsort(order)
     return best_max.T[back], arg_max.T[back], best_min.T[back], arg_min.T[back]
