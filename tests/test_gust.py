@@ -8,6 +8,7 @@ from flexloads.gust import (
     OneMinusCosineGust,
     continuous_turbulence_intensity,
     design_gust_velocity,
+    discrete_gust,
     flight_profile_alleviation,
     reference_gust_velocity,
     von_karman_psd,
@@ -84,3 +85,16 @@ def test_turbulence_intensity_against_cs25():
     assert continuous_turbulence_intensity(0.0) == pytest.approx(27.43)
     assert continuous_turbulence_intensity(7315.0 / 2) == pytest.approx((27.43 + 24.08) / 2)
     assert continuous_turbulence_intensity(10000.0, alleviation=0.9) == pytest.approx(0.9 * 24.08)
+
+
+def test_discrete_gust_is_the_one_gust_builder_of_the_cli_and_the_studies():
+    # CS-25.341(a) at H = 107 m and F_g = 1: U_ds = U_ref, 11.84 m/s EAS at 7 620 m, flown
+    # as TAS = EAS·sqrt(ρ0/ρ) (ρ = 0.5490 kg/m³ there, ISA).
+    gust, text = discrete_gust(5.0, 0.0, 250.0, 7620.0, gradient=107.0, cs25=True)
+    assert gust.amplitude == pytest.approx(11.84 * np.sqrt(1.225 / 0.5490), rel=2e-3)
+    assert "11.84" in text and "EAS" in text
+    # the paper's gust: 5 m/s lasting 4 s at 250 m/s is H = 500 m
+    gust, _ = discrete_gust(5.0, 2.0, 250.0, 7620.0, duration=4.0)
+    assert (gust.amplitude, gust.gradient, gust.front) == (5.0, 500.0, 2.0)
+    with pytest.raises(ValueError, match="gradient"):
+        discrete_gust(5.0, 0.0, 250.0, 7620.0, cs25=True)

@@ -15,6 +15,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from flexloads.atmosphere import isa
+
 FT = 0.3048  # m
 GRADIENT_RANGE = (9.0, 107.0)  # m, CS-25.341(a)(1)
 # U_ref (EAS) against altitude, V_B to V_C: CS-25.341(a)(5)(i), metric.
@@ -287,3 +289,68 @@ def strip_delays(strip_x: NDArray[np.float64], airspeed: float) -> NDArray[np.fl
     """
     x = np.asarray(strip_x, dtype=float)
     return (x.max() - x) / airspeed
+
+
+def discrete_gust(
+    amplitude: float,
+    front: float,
+    airspeed: float,
+    altitude: float,
+    gradient: float | None = None,
+    duration: float = 4.0,
+    cs25: bool = False,
+    fg: float = 1.0,
+    direction: Literal["vertical", "lateral"] = "vertical",
+) -> tuple[OneMinusCosineGust, str]:
+    """The 1-cosine gust a case asks for, and one line describing it.
+
+    One definition for the command line and the study files: the amplitude and gradient
+    given, or a gust lasting `duration` at the airspeed (the paper's 5 m/s over 4 s), or
+    CS-25.341(a)'s design gust U_ds at `gradient` (EAS, turned to TAS at `altitude`).
+
+    Parameters
+    ----------
+    amplitude : float
+        Peak gust velocity, TAS (m/s); not used with `cs25`.
+    front : float
+        Inertial x of the gust front at t = 0 (m), e.g. `front_ahead_of` the strips.
+    airspeed : float
+        True airspeed (m/s), for a gust given by its `duration`.
+    altitude : float
+        ISA altitude (m), for CS-25's reference gust velocity and the EAS-to-TAS factor.
+    gradient : float, optional
+        Gust gradient H, half the gust's length (m); needed with `cs25`.
+    duration : float, optional
+        Time to cross the gust (s) when no gradient is given.
+    cs25 : bool, optional
+        CS-25.341(a)'s U_ds = U_ref F_g (H/107)^(1/6) instead of `amplitude`.
+    fg : float, optional
+        Flight-profile alleviation factor F_g, with `cs25`.
+    direction : {"vertical", "lateral"}, optional
+        Upward or to starboard.
+
+    Returns
+    -------
+    gust : OneMinusCosineGust
+        The field.
+    description : str
+        One line on it, with U_ds in EAS and TAS for a CS-25 gust.
+
+    Raises
+    ------
+    ValueError
+        A CS-25 gust without a gradient or with one outside 9-107 m.
+    """
+    if cs25:
+        if gradient is None:
+            raise ValueError("a CS-25 gust needs its gradient H (9 to 107 m)")
+        eas = design_gust_velocity(reference_gust_velocity(altitude), fg, gradient)
+        tas = isa(altitude).true_airspeed(eas)
+        gust = OneMinusCosineGust(tas, gradient, front=front, direction=direction)
+        return gust, f"CS-25 design gust, U_ds {eas:.3f} m/s EAS ({tas:.3f} TAS), H {gradient:g} m"
+    if gradient is not None:
+        gust = OneMinusCosineGust(amplitude, gradient, front=front, direction=direction)
+    else:
+        gust = OneMinusCosineGust.lasting(amplitude, duration, airspeed, front=front,
+                                          direction=direction)  # fmt: skip
+    return gust, f"{direction} 1-cosine gust {amplitude:g} m/s, gradient {gust.gradient:g} m"

@@ -9,7 +9,6 @@ from typing import Any, Literal
 
 import numpy as np
 
-from flexloads.atmosphere import isa
 from flexloads.cli.common import (
     FLIGHT_PROFILE_FACTOR,
     GUST_AMPLITUDE,
@@ -46,9 +45,8 @@ from flexloads.gust import (
     GRADIENT_RANGE,
     OneMinusCosineGust,
     continuous_turbulence_intensity,
-    design_gust_velocity,
+    discrete_gust,
     front_ahead_of,
-    reference_gust_velocity,
 )
 from flexloads.loads.peaks import peak_loads
 from flexloads.model import ModelError
@@ -265,28 +263,16 @@ def _case_attrs(args: argparse.Namespace, model: FlightModel, description: str) 
 
 
 def _gust_of(args: argparse.Namespace, model: FlightModel) -> tuple[OneMinusCosineGust, str]:
-    front = front_ahead_of(model.strips.position)
-    direction: Literal["vertical", "lateral"] = "lateral" if args.lateral else "vertical"
-    if args.cs25:
-        if args.gradient is None:
-            raise ModelError("command line", "--cs25", "needs --gradient H (9 to 107 m)")
-        try:
-            fg = 1.0 if args.fg is None else args.fg
-            eas = design_gust_velocity(reference_gust_velocity(args.altitude), fg, args.gradient)
-        except ValueError as exc:
-            raise ModelError("command line", "--gradient", str(exc)) from None
-        tas = isa(args.altitude).true_airspeed(eas)
-        gust = OneMinusCosineGust(tas, args.gradient, front=front, direction=direction)
-        return (
-            gust,
-            f"CS-25 design gust, U_ds {eas:.3f} m/s EAS ({tas:.3f} TAS), H {args.gradient:g} m",
-        )
-    if args.gradient is not None:
-        gust = OneMinusCosineGust(args.amplitude, args.gradient, front=front, direction=direction)
-    else:
-        gust = OneMinusCosineGust.lasting(args.amplitude, args.duration, args.airspeed,
-                                          front=front, direction=direction)  # fmt: skip
-    return gust, f"{direction} 1-cosine gust {args.amplitude:g} m/s, gradient {gust.gradient:g} m"
+    if args.cs25 and args.gradient is None:
+        raise ModelError("command line", "--cs25", "needs --gradient H (9 to 107 m)")
+    try:
+        return discrete_gust(args.amplitude, front_ahead_of(model.strips.position),
+                             args.airspeed, args.altitude, gradient=args.gradient,
+                             duration=args.duration, cs25=args.cs25,
+                             fg=1.0 if args.fg is None else args.fg,
+                             direction="lateral" if args.lateral else "vertical")  # fmt: skip
+    except ValueError as exc:
+        raise ModelError("command line", "--gradient", str(exc)) from None
 
 
 def _run_gust(args: argparse.Namespace) -> int:

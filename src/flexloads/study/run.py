@@ -16,13 +16,12 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import xarray as xr
 
 from flexloads import __version__
-from flexloads.atmosphere import isa
 from flexloads.control.lqr import lqr_gain, lqr_weights
 from flexloads.dynamics.eom import FlightModel, build_flight_model
 from flexloads.dynamics.linearize import LinearModel, linearize
@@ -30,9 +29,8 @@ from flexloads.dynamics.trim import TrimCondition, TrimResult, trim
 from flexloads.gust import (
     OneMinusCosineGust,
     continuous_turbulence_intensity,
-    design_gust_velocity,
+    discrete_gust,
     front_ahead_of,
-    reference_gust_velocity,
 )
 from flexloads.model import ModelError
 from flexloads.model.variants import with_elastic_axis_offset
@@ -215,25 +213,11 @@ def gust_of(
         One line on it.
     """
     settings = case.gust
-    front = front_ahead_of(model.strips.position)
-    direction: Literal["vertical", "lateral"] = settings.direction
-    if settings.cs25:
-        assert settings.gradient is not None  # the schema asks for it
-        fg = 1.0 if settings.fg is None else settings.fg
-        eas = design_gust_velocity(reference_gust_velocity(altitude), fg, settings.gradient)
-        tas = isa(altitude).true_airspeed(eas)
-        gust = OneMinusCosineGust(tas, settings.gradient, front=front, direction=direction)
-        return gust, (f"CS-25 design gust, U_ds {eas:.3f} m/s EAS ({tas:.3f} TAS), "
-                      f"H {settings.gradient:g} m")  # fmt: skip
-    if settings.gradient is not None:
-        gust = OneMinusCosineGust(settings.amplitude, settings.gradient, front=front,
-                                  direction=direction)  # fmt: skip
-    else:
-        duration = 4.0 if settings.duration is None else settings.duration
-        gust = OneMinusCosineGust.lasting(settings.amplitude, duration, airspeed, front=front,
-                                          direction=direction)  # fmt: skip
-    return gust, (f"{direction} 1-cosine gust {settings.amplitude:g} m/s, "
-                  f"gradient {gust.gradient:g} m")  # fmt: skip
+    return discrete_gust(settings.amplitude, front_ahead_of(model.strips.position), airspeed,
+                         altitude, gradient=settings.gradient,
+                         duration=4.0 if settings.duration is None else settings.duration,
+                         cs25=settings.cs25, fg=1.0 if settings.fg is None else settings.fg,
+                         direction=settings.direction)  # fmt: skip
 
 
 def run_study(study: StudyFile, progress: Progress | None = None) -> xr.Dataset:
