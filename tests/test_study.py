@@ -123,6 +123,15 @@ def test_bad_study_files_give_one_line_and_exit_2(edit, tmp_path, capsys) -> Non
     assert not list(tmp_path.glob("*.nc"))
 
 
+def test_a_deeply_nested_study_file_gives_one_line_and_exit_2(tmp_path, capsys) -> None:
+    # The model file's parser (model.loading.parse_toml) reads studies too: tomllib recurses
+    # once per level, and 3 000 levels exhaust the interpreter's stack.
+    path = _write(tmp_path, TWO_CASES + "deep = " + "[" * 3000 + "1" + "]" * 3000 + "\n")
+    assert main(["run", str(path), "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "nested too deeply" in err, err
+
+
 def test_the_study_ranges_are_the_command_lines() -> None:
     for name in ("AIRSPEED", "ALTITUDE", "EA_OFFSET", "GUST_AMPLITUDE", "GUST_GRADIENT",
                  "GUST_DURATION", "FLIGHT_PROFILE_FACTOR", "INTENSITY", "SIMULATED_TIME",

@@ -12,6 +12,31 @@ from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import strip_delays
 
 
+def strips_in_flight(
+    model: FlightModel, trim: TrimResult
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Where the strips are at t = 0 and how they move: the trimmed straight flight path.
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model.
+    trim : TrimResult
+        The trimmed state (attitude, deformation, velocity).
+
+    Returns
+    -------
+    positions : ndarray, shape (n_strips, 3)
+        Inertial positions of the deformed strips at t = 0 (m), the body origin at the
+        inertial origin.
+    velocity : ndarray, shape (3,)
+        Their common inertial velocity (m/s).
+    """
+    C = rotation_to_body(trim.angles)
+    body = model.strips.position + model.strips.Phi @ trim.q
+    return body @ C, C.T @ trim.V[0:3]
+
+
 def strip_gust_inputs(
     model: FlightModel, trim: TrimResult, gust, times: NDArray[np.float64]
 ) -> NDArray[np.float64]:
@@ -38,12 +63,9 @@ def strip_gust_inputs(
         starboard for a lateral one (``gust.direction``), the input of `E` or
         `E_lateral`.
     """
-    C = rotation_to_body(trim.angles)
-    body = model.strips.position + model.strips.Phi @ trim.q
-    inertial = body @ C
-    velocity = C.T @ trim.V[0:3]
+    inertial, velocity = strips_in_flight(model, trim)
     lateral = getattr(gust, "direction", "vertical") == "lateral"
-    out = np.zeros((len(times), len(body)))
+    out = np.zeros((len(times), len(inertial)))
     for i, t in enumerate(times):
         air = gust(inertial + t * velocity, t)
         out[i] = air[:, 1] if lateral else -air[:, 2]
@@ -68,8 +90,6 @@ def strip_delays_along_path(model: FlightModel, trim: TrimResult) -> NDArray[np.
     ndarray, shape (n_strips,)
         τ_k ≥ 0 (s), zero for the foremost strip.
     """
-    C = rotation_to_body(trim.angles)
-    path = C.T @ trim.V[0:3]
+    inertial, path = strips_in_flight(model, trim)
     speed = float(np.linalg.norm(path))
-    inertial = (model.strips.position + model.strips.Phi @ trim.q) @ C
     return strip_delays(inertial @ (path / speed), speed)

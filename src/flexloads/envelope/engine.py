@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from flexloads.dynamics.eom import FlightModel
-from flexloads.dynamics.kinematics import rotation_to_body
+from flexloads.dynamics.gust_inputs import strips_in_flight
 from flexloads.dynamics.linearize import LinearModel
 from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import OneMinusCosineGust
@@ -202,10 +202,8 @@ def run_gust_batch(
 def _penetration(model: FlightModel, trim: TrimResult) -> tuple[NDArray[np.float64], float]:
     # The inertial x of each strip at t = 0 and the speed along x: a strip meets the frozen
     # field at s = x_k + V_x t − front, i.e. with the delay τ_k = (max x − x_k) / V_x —
-    # the same positions `flexloads.dynamics.gust_inputs.strip_gust_inputs` evaluates.
-    C = rotation_to_body(trim.angles)
-    inertial = (model.strips.position + model.strips.Phi @ trim.q) @ C
-    velocity = C.T @ trim.V[0:3]
+    # the positions `flexloads.dynamics.gust_inputs.strip_gust_inputs` evaluates.
+    inertial, velocity = strips_in_flight(model, trim)
     return inertial[:, 0], float(velocity[0])
 
 

@@ -103,6 +103,29 @@ def read_toml(path: str | Path, source: str | None = None) -> dict[str, Any]:
         text = Path(path).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise ModelError(source, "", f"cannot read the file ({exc})") from None
+    return parse_toml(text, source)
+
+
+def parse_toml(text: str, source: str) -> dict[str, Any]:
+    """Parse TOML text (a model, a study, a model file stored in a results file).
+
+    Parameters
+    ----------
+    text : str
+        The TOML text.
+    source : str
+        Name to report in errors.
+
+    Returns
+    -------
+    dict
+        The parsed document.
+
+    Raises
+    ------
+    ModelError
+        For bad TOML, or nesting too deep to parse, as one line naming `source`.
+    """
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

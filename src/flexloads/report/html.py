@@ -14,7 +14,6 @@ import base64
 import hashlib
 import html
 import math
-import tomllib
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -27,7 +26,8 @@ from flexloads import plots
 from flexloads.files import write_text_atomically
 from flexloads.loads.peaks import EXTREMES
 from flexloads.mass_properties import mass_properties
-from flexloads.model import ModelError, parse_model
+from flexloads.model import parse_model
+from flexloads.model.loading import parse_toml
 from flexloads.structure import build_structure
 from flexloads.study.run import TRIM_VARIABLES, settings
 
@@ -91,11 +91,7 @@ def model_summary(results: xr.Dataset) -> list[tuple[str, str, str]]:
     """
     text = str(results.attrs["model_file"])
     source = f"{results.attrs.get('model_path', 'model')} (stored in the results)"
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ModelError(source, "", f"is not TOML: {exc}") from None
-    aircraft = parse_model(data, source)
+    aircraft = parse_model(parse_toml(text, source), source)
     structure = build_structure(aircraft)
     props = mass_properties(structure.M0)
     moments = props.moments

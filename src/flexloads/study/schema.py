@@ -23,7 +23,12 @@ from flexloads.dynamics.trim import TrimCondition
 from flexloads.gust import GRADIENT_RANGE
 from flexloads.loads.stations import MonitoringStation, resolve_stations
 from flexloads.model import ModelError, bundled_models, load_model
-from flexloads.model.loading import read_toml, resolve_model_path, validate_document
+from flexloads.model.loading import (
+    parse_toml,
+    read_toml,
+    resolve_model_path,
+    validate_document,
+)
 from flexloads.model.schema import Aircraft
 from flexloads.model.variants import with_elastic_axis_offset
 
@@ -304,12 +309,7 @@ def parse_study(text: str, source: str, folder: Path, default_name: str = "study
     ModelError
         For the first problem, as one line.
     """
-    import tomllib
-
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ModelError(source, "", f"not valid TOML: {exc}") from None
+    data = parse_toml(text, source)
     return study_from_document(data, text, source, folder, default_name)
 
 
