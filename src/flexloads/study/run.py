@@ -193,7 +193,9 @@ def run_case(
         (station, load). ``gust``: `flexloads.response.fly_gust`'s Dataset with the
         monitoring stations' loads, plus the trim variables. ``turbulence``:
         `flexloads.response.turbulence_dataset`'s, plus the trim variables. Attributes:
-        the case's description, method and control.
+        the case's description, method and control; a gust case whose step is coarser
+        than the engine's for its gust (`Case.time_step_note`) has ``time_step_note``,
+        the same line it logs as a WARNING on this module's logger.
 
     Raises
     ------
@@ -242,6 +244,10 @@ def run_case(
     if case.kind == "gust":
         gust, description = gust_of(case, model, airspeed, altitude)
         dt = case.gust_time_step(airspeed)
+        note = case.time_step_note(airspeed)
+        if note is not None:  # the user's step, run as given: said, and kept in the file
+            logger.warning("case %s: %s", case.name, note)
+            attrs["time_step_note"] = note
         # Whole steps covering the span (never short of it); 1e-9 absorbs round-off.
         steps = math.ceil(case.time / dt - 1e-9)
         times = np.asarray(dt * np.arange(steps + 1), dtype=np.float64)
@@ -759,7 +765,8 @@ def study_dataset(study: StudyFile, results: dict[str, xr.Dataset]) -> xr.Datase
         ``model_file`` (the model's text), ``model_sha256``, ``cases`` (comma-separated),
         ``settings_json`` (every case's settings as JSON) and each setting as
         ``<case>__<key>`` (`case_settings`), with ``<case>__description``,
-        ``<case>__control`` and ``<case>__method`` from the case's own Dataset.
+        ``<case>__control``, ``<case>__method`` and (a gust whose step is coarser than
+        the engine's) ``<case>__time_step_note`` from the case's own Dataset.
     """
     names = list(results)
     datasets = [results[name] for name in names]
@@ -773,8 +780,9 @@ def study_dataset(study: StudyFile, results: dict[str, xr.Dataset]) -> xr.Datase
         for key, value in one.items():
             attrs[f"{case.name}{SEPARATOR}{key}"] = _attribute(value)
         own = results[case.name].attrs
-        for key, target in (("case", "description"), ("control", "control"),
-                            ("method", "method")):  # fmt: skip
+        kept = (("case", "description"), ("control", "control"), ("method", "method"),
+                ("time_step_note", "time_step_note"))  # fmt: skip
+        for key, target in kept:
             if key in own:
                 attrs[f"{case.name}{SEPARATOR}{target}"] = str(own[key])
     bare = [d.drop_attrs(deep=False) for d in datasets]

@@ -256,7 +256,8 @@ class Case(Table):
     turbulence: Turbulence = Turbulence()
     time: float = bounded(SIMULATED_TIME, 8.0, low_open=True)
     # None: min(DEFAULT_DT, the engine's step for the gust, flexloads.envelope.timestep);
-    # a dt given is refused below MIN_GUST_STEPS across the gust (Study._gust_steps).
+    # a dt given is refused below MIN_GUST_STEPS across the gust (Study._gust_steps), and
+    # coarser than the engine's step it runs with a warning (Case.time_step_note).
     dt: float | None = bounded(TIME_STEP, None)
     # None: the default stations; an empty list would leave the loads nothing to carry.
     stations: tuple[str, ...] | None = Field(None, min_length=1)
@@ -320,6 +321,46 @@ class Case(Table):
         if self.dt is not None:
             return self.dt
         return min(DEFAULT_DT, gust_step(self.gust_gradient(airspeed), airspeed))
+
+    def time_step_note(self, airspeed: float) -> str | None:
+        """Why a gust case's step may miss its peaks: a dt coarser than the engine's step.
+
+        A dt given is run as given down to `MIN_GUST_STEPS` across the gust's passage 2H/V
+        (`Study._gust_steps`); between that and the engine's step for the gust
+        (`flexloads.envelope.timestep.gust_step`, at least 120 steps across 2H/V and at
+        most 5 ms) the peaks can fall between samples and the held gust and modes are
+        coarser: the peak loads may be off, by how much is not known at run time
+        (docs/studies.md, "Time step", gives measured examples). The default step never
+        is coarser.
+
+        Parameters
+        ----------
+        airspeed : float
+            True airspeed V (m/s), at which the aircraft penetrates the gust.
+
+        Returns
+        -------
+        str or None
+            One line (ASCII: it is a netCDF attribute) naming the dt (s), its steps across
+            2H/V, the engine's step (ms) and its steps; None for a case that is not a gust,
+            or whose step is at or below the engine's.
+        """
+        if self.kind != "gust":
+            return None
+        dt = self.gust_time_step(airspeed)
+        H = self.gust_gradient(airspeed)
+        engine = gust_step(H, airspeed)
+        # A relative 1e-9: a step copied from the engine's (a results file's dt) stays quiet.
+        if not dt > engine * (1.0 + 1e-9):
+            return None
+        passage = 2.0 * H / airspeed  # T_g = 2H/V (s)
+        return (
+            f"dt = {dt:g} s puts {passage / dt:.3g} steps across the {H:g} m gust (2H/V = "
+            f"{passage:.4g} s at {airspeed:g} m/s), coarser than the engine's step for it, "
+            f"{1e3 * engine:.4g} ms ({passage / engine:.3g} steps): the peak loads are not "
+            "checked at this step and may be off (low where a peak falls between samples); "
+            f"leave dt out or give at most {engine:.4g} s"
+        )
 
     def trim_condition(self, airspeed: float, altitude: float) -> TrimCondition:
         """The trim this case is about: level 1-g flight, or its own climb, pull-up, free
@@ -400,8 +441,8 @@ class Study(Table):
         # MIN_GUST_STEPS across the gust's passage 2H/V; coarser, the gust falls between
         # samples and its peaks are missed wholesale (0.5 s on a 9 m gust at 180 m/s flies
         # the 1-g load), so it is refused. Between that and the engine's own step
-        # (flexloads.envelope.timestep.gust_step, 120 steps across 2H/V) it is accepted as
-        # given: 5 ms on a 9 m gust at 250 m/s (14 steps) misses the peaks by 2.9 %.
+        # (flexloads.envelope.timestep.gust_step, 120 steps across 2H/V) it is run as given,
+        # with a warning logged and recorded in the results (Case.time_step_note, run_case).
         for case in self.case:
             if case.kind != "gust":
                 continue

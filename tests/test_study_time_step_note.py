@@ -1,0 +1,141 @@
+"""A gust case's dt coarser than the engine's step: run as given, warned, and kept in the file.
+
+A dt given is refused below 10 steps across the gust's passage 2H/V; between that and the
+engine's step for the gust (`flexloads.envelope.timestep.gust_step`) it runs as given, with
+a WARNING on `flexloads.study.run`'s logger and the same line as the case's
+``time_step_note`` attribute (``<case>__time_step_note`` in a study's results file). The
+warning is checked against a second run at the engine's step: the coarse step's peak is
+measurably off, so the line is not noise. A step at or below the engine's, or the default,
+says nothing.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import pytest
+
+from flexloads.cli import main
+from flexloads.envelope.timestep import StepRule, gust_step
+from flexloads.results import open_results
+from flexloads.study import parse_study, run_study
+from flexloads.study import run as study_run
+from flexloads.study.run import Shared, run_case, write_results
+
+V = 250.0  # m/s, the study's default airspeed
+H = 9.0  # m, CS-25's shortest gust: 2H/V = 72 ms
+COARSE = 0.005  # s: 14.4 steps across 2H/V, above the refusal's 10
+# The engine's ladder, by hand: 5 ms × 2^(-k/4), the least k with at most 2H/V / 120
+# (0.6 ms): k = ceil(4 log2(5 / 0.6)) = 13, 0.5256 ms (137 steps across 2H/V).
+ENGINE = 0.005 * 2.0 ** (-13 / 4)
+
+CASE = """
+[[case]]
+name = "{name}"
+kind = "gust"
+time = 0.3
+gust = {{ gradient = 9.0 }}
+stations = ["right_wing@root"]
+{dt}
+"""
+
+
+def _study(tmp_path: Path, *cases: tuple[str, float | None]):
+    text = 'name = "steps"\nmodel = "twinjet"\n' + "".join(
+        CASE.format(name=name, dt="" if dt is None else f"dt = {dt!r}") for name, dt in cases
+    )
+    return parse_study(text, "steps.toml", tmp_path)
+
+
+def _warnings(caplog: pytest.LogCaptureFixture) -> list[str]:
+    return [r.getMessage() for r in caplog.records
+            if r.name == study_run.__name__ and r.levelno >= logging.WARNING]  # fmt: skip
+
+
+def test_the_engine_step_is_the_ladder_rung_worked_by_hand() -> None:
+    assert gust_step(H, V) == pytest.approx(ENGINE, rel=1e-14)
+    assert 2 * H / V / ENGINE == pytest.approx(137.0, abs=0.1)
+
+
+def test_a_coarse_dt_is_warned_recorded_and_its_peak_is_off(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    study = _study(tmp_path, ("coarse", COARSE))
+    with caplog.at_level(logging.WARNING, logger=study_run.__name__):
+        data = run_study(study)
+    (line,) = _warnings(caplog)
+    # The case, the dt, its steps across 2H/V (0.072 / 0.005 = 14.4), the engine's step.
+    assert line.startswith("case coarse: dt = 0.005 s puts 14.4 steps across the 9 m gust "
+                           "(2H/V = 0.072 s at 250 m/s)"), line  # fmt: skip
+    assert "the engine's step for it, 0.5256 ms (137 steps)" in line, line
+    assert line.endswith("leave dt out or give at most 0.0005256 s"), line
+    note = line.removeprefix("case coarse: ")
+    back = open_results(write_results(data, tmp_path))  # CF-style netCDF, written atomically
+    assert back.attrs["coarse__time_step_note"] == note
+    assert "\n" not in note and note.isascii()
+
+    # The warning is earned: the same case at the engine's step moves its peak by more than
+    # the engine's own tolerance (1e-3 of the peak). Measured on the LQR twin-jet: the
+    # right-wing root bending increment 61.04 against 61.32 kN m, 0.45 % low.
+    (case,) = study.cases
+    shared = Shared()
+    coarse = run_case(case, study, shared)
+    fine = run_case(case.model_copy(update={"dt": ENGINE}), study, shared)
+    assert coarse.attrs["time_step_note"] == note
+    assert "time_step_note" not in fine.attrs
+
+    def peak(one) -> float:
+        bending = one.load_incremental.sel(station="right_wing@root", load="bending")
+        return float(abs(bending).max())
+
+    shortfall = peak(coarse) / peak(fine) - 1.0
+    assert -0.01 < shortfall < -StepRule().tolerance, shortfall
+
+
+def test_a_step_at_or_below_the_engines_and_the_default_are_quiet(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    study = _study(tmp_path, ("engine", ENGINE), ("finer", ENGINE / 2), ("default", None))
+    assert study.cases[2].dt == pytest.approx(ENGINE, rel=1e-14)  # the default is the engine's
+    with caplog.at_level(logging.WARNING, logger=study_run.__name__):
+        data = run_study(study)
+    assert _warnings(caplog) == []
+    back = open_results(write_results(data, tmp_path))
+    assert not [k for k in back.attrs if k.endswith("time_step_note")]
+
+
+def test_the_note_starts_just_above_the_engines_step_and_holds_to_the_refusal(
+    tmp_path: Path,
+) -> None:
+    # No run: where the line starts and where the refusal takes over (10 steps: 7.2 ms).
+    study = _study(tmp_path, ("above", ENGINE * 1.001), ("coarsest", 0.0072))
+    above, coarsest = study.cases
+    assert above.time_step_note(V) is not None and "137 steps" in str(above.time_step_note(V))
+    assert "puts 10 steps" in str(coarsest.time_step_note(V))
+    # Other kinds have no step to note.
+    trim = parse_study('model = "twinjet"\n[[case]]\nname = "t"\nkind = "trim"\n', "t.toml",
+                       tmp_path).cases[0]  # fmt: skip
+    assert trim.time_step_note(V) is None
+
+
+def test_the_gust_command_prints_the_warning_exits_0_and_writes_the_note(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    argv = ["gust", "twinjet", "--gradient", "9", "--time", "0.3"]
+    assert main([*argv, "--dt", "0.005", "--out", str(tmp_path / "coarse")]) == 0
+    err = capsys.readouterr().err
+    # Off a terminal: the library's record as "logger: message", one line, by default.
+    (line,) = err.splitlines()
+    assert line.startswith("flexloads.study.run: case gust: dt = 0.005 s puts 14.4 steps"), err
+    back = open_results(tmp_path / "coarse" / "gust_response.nc")
+    assert back.attrs["time_step_note"] == line.removeprefix("flexloads.study.run: case gust: ")
+    # --quiet shows errors only (flexloads.cli.progress.level_of): the warning too is hidden,
+    # the file still carries it.
+    assert main([*argv, "--dt", "0.005", "--quiet", "--out", str(tmp_path / "quiet")]) == 0
+    assert capsys.readouterr().err == ""
+    assert "time_step_note" in open_results(tmp_path / "quiet" / "gust_response.nc").attrs
+    # Without --dt: the engine's step, nothing said, nothing noted.
+    assert main([*argv, "--out", str(tmp_path / "default")]) == 0
+    assert capsys.readouterr().err == ""
+    assert "time_step_note" not in open_results(tmp_path / "default" / "gust_response.nc").attrs
