@@ -69,7 +69,8 @@ def test_a_coarse_dt_is_warned_recorded_and_its_peak_is_off(
     assert line.startswith("case coarse: dt = 0.005 s puts 14.4 steps across the 9 m gust "
                            "(2H/V = 0.072 s at 250 m/s)"), line  # fmt: skip
     assert "the engine's step for it, 0.5256 ms (137 steps)" in line, line
-    assert line.endswith("leave dt out or give at most 0.0005256 s"), line
+    # The advice rounded down (0.52556 ms): rounded to nearest, 0.5256 ms would warn again.
+    assert line.endswith("leave dt out or give at most 0.0005255 s"), line
     note = line.removeprefix("case coarse: ")
     back = open_results(write_results(data, tmp_path))  # CF-style netCDF, written atomically
     assert back.attrs["coarse__time_step_note"] == note
@@ -109,10 +110,12 @@ def test_the_note_starts_just_above_the_engines_step_and_holds_to_the_refusal(
     tmp_path: Path,
 ) -> None:
     # No run: where the line starts and where the refusal takes over (10 steps: 7.2 ms).
-    study = _study(tmp_path, ("above", ENGINE * 1.001), ("coarsest", 0.0072))
-    above, coarsest = study.cases
+    study = _study(tmp_path, ("above", ENGINE * 1.001), ("coarsest", 0.0072),
+                   ("advised", 0.0005255))  # fmt: skip
+    above, coarsest, advised = study.cases
     assert above.time_step_note(V) is not None and "137 steps" in str(above.time_step_note(V))
     assert "puts 10 steps" in str(coarsest.time_step_note(V))
+    assert advised.time_step_note(V) is None  # the step the line advises is quiet
     # Other kinds have no step to note.
     trim = parse_study('model = "twinjet"\n[[case]]\nname = "t"\nkind = "trim"\n', "t.toml",
                        tmp_path).cases[0]  # fmt: skip

@@ -11,6 +11,7 @@ below Mach 1.
 from __future__ import annotations
 
 import hashlib
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -72,6 +73,30 @@ NAME_PATTERN = r"^[A-Za-z][A-Za-z0-9_]{0,63}$"
 
 # A TOML number, never a boolean (a lax float takes true as 1.0) nor a string.
 Number = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+
+
+def at_most(limit: float, digits: int = 4) -> float:
+    """A limit rounded down to `digits` significant digits: a step a message may advise.
+
+    Rounded to nearest, "give at most 0.0005256 s" of a 0.00052556 s limit would advise a
+    step just over it (warned or refused again).
+
+    Parameters
+    ----------
+    limit : float
+        The limit, positive (s).
+    digits : int, optional
+        Significant digits kept.
+
+    Returns
+    -------
+    float
+        The largest number of `digits` significant digits not above `limit` (to 1e-12
+        of it: a limit already of that many digits is kept).
+    """
+    exponent = math.floor(math.log10(limit)) - digits + 1
+    mantissa = math.floor(limit / 10.0**exponent * (1.0 + 1e-12))
+    return float(f"{mantissa}e{exponent}")  # the decimal's nearest float, not a product's
 
 
 def bounded(bounds: tuple[float, float], default: Any, low_open: bool = False) -> Any:
@@ -359,7 +384,7 @@ class Case(Table):
             f"{passage:.4g} s at {airspeed:g} m/s), coarser than the engine's step for it, "
             f"{1e3 * engine:.4g} ms ({passage / engine:.3g} steps): the peak loads are not "
             "checked at this step and may be off (low where a peak falls between samples); "
-            f"leave dt out or give at most {engine:.4g} s"
+            f"leave dt out or give at most {at_most(engine):g} s"
         )
 
     def trim_condition(self, airspeed: float, altitude: float) -> TrimCondition:
@@ -451,11 +476,12 @@ class Study(Table):
             where = f"case[{case.name}].dt"
             passage = 2.0 * H / airspeed
             if case.dt is not None:
-                if case.dt > passage / MIN_GUST_STEPS:
+                coarsest = passage / MIN_GUST_STEPS
+                if case.dt > coarsest:
                     raise ValueError(
                         f"{where}: {case.dt:g} s puts {passage / case.dt:.3g} steps across the "
                         f"{H:g} m gust (2H/V = {passage:.4g} s at {airspeed:g} m/s), its peaks "
-                        f"fall between samples; give at most {passage / MIN_GUST_STEPS:.4g} s "
+                        f"fall between samples; give at most {at_most(coarsest):g} s "
                         f"(the engine's step for it: {1e3 * gust_step(H, airspeed):.4g} ms), "
                         "or leave dt out"
                     )
