@@ -1,8 +1,9 @@
 """The engine's block reduction against a brute-force time history of a small system.
 
-`flexloads.envelope.recursion.advance` keeps, per case and output, only the block holding
-each running extreme, and reads its sample and the correlated outputs there later (once a
-chunk, or when the kept blocks fill `window_elements`). Here a random stable system is
+`flexloads.envelope.recursion.advance` reduces each block of samples to its max and min per
+case and output (`flexloads.envelope.kernel`), the first sample of each, and reads the
+correlated outputs at each new running extreme; it sums the strips inside a gust from
+running sums over the strips by delay, not strip by strip. Here a random stable system is
 stepped sample by sample for every case (x_{j+1} = Φ x_j + Γ w(t_j + dt/2),
 y_j = C x_j + F w(t_j), the strip gusts formed strip by strip), the whole history kept; its
 max and min, their first samples and the correlated rows there are what `advance` must give,
@@ -64,11 +65,11 @@ def case():
                                                                  fronts)  # fmt: skip
 
 
-@pytest.mark.parametrize(("steps", "window"), [(32, 4_000_000), (7, 4_000_000), (7, 1), (1, 1)])
-def test_extremes_samples_and_correlated_rows_equal_the_brute_force(case, steps, window):
+@pytest.mark.parametrize("steps", [32, 7, 1])
+def test_extremes_samples_and_correlated_rows_equal_the_brute_force(case, steps):
     system, delays, gradients, fronts, picked, y = case
     high, low, work = advance(system, SAMPLES, delays, LEAD, SPEED, gradients, fronts, picked,
-                              steps, window_elements=window)  # fmt: skip
+                              steps)  # fmt: skip
     assert work.skipped > 0 and work.recursed > 0
     scale = np.abs(y).max(axis=(0, 2))  # per output, for the rounding of a batched product
     scale[scale == 0.0] = 1.0
@@ -92,13 +93,20 @@ def test_extremes_samples_and_correlated_rows_equal_the_brute_force(case, steps,
     np.testing.assert_array_equal(low.value[:, 5], low.value[:, 0])
 
 
-def test_how_often_kept_blocks_are_read_changes_nothing(case):
-    # The same products in the same blocks: reading the kept blocks at every block or once
-    # a chunk gives the same values, samples and correlated rows, bit for bit.
-    system, delays, gradients, fronts, picked, _ = case
-    runs = [advance(system, SAMPLES, delays, LEAD, SPEED, gradients, fronts, picked, 7,
-                    window_elements=window) for window in (1, 4_000_000)]  # fmt: skip
-    for one, other in zip(runs[0][:2], runs[1][:2], strict=True):
-        np.testing.assert_array_equal(one.value, other.value)
-        np.testing.assert_array_equal(one.index, other.index)
-        np.testing.assert_array_equal(one.at, other.at)
+def test_strips_in_any_order_give_the_same_extremes(case):
+    # The kernel sums the strips inside a gust as one run of the strips sorted by delay: the
+    # strips given in another order (delays, Γ and F columns permuted alike) are the same
+    # aircraft, and give the brute force's extremes, samples and correlated rows.
+    system, delays, gradients, fronts, picked, y = case
+    order = np.array([2, 0, 3, 1])
+    shuffled = Discrete(system.Phi, system.Gamma[:, order], system.C, system.F[:, order],
+                        system.dt)  # fmt: skip
+    high, low, _ = advance(shuffled, SAMPLES, delays[order], LEAD, SPEED, gradients, fronts,
+                           picked, 7)  # fmt: skip
+    scale = np.abs(y).max(axis=(0, 2))
+    scale[scale == 0.0] = 1.0
+    for extreme, reduce in ((high, np.max), (low, np.min)):
+        assert np.all(np.abs(extreme.value - reduce(y, axis=0).T) <= 1e-12 * scale)
+    reference = advance(system, SAMPLES, delays, LEAD, SPEED, gradients, fronts, picked, 7)
+    np.testing.assert_array_equal(high.index, reference[0].index)
+    np.testing.assert_array_equal(low.index, reference[1].index)

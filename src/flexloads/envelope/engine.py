@@ -258,6 +258,12 @@ def run_gust_batch(
     distinct = [_key(gusts[i]) for i in source]
 
     x_path, speed = _penetration(model, trim)
+    amplitude = np.array([float(g.amplitude) for g in gusts])
+    up = amplitude >= 0.0
+    # Every case its own solution, none upside down: the correlated values are written as
+    # totals (1-g + amplitude × unit) by the inner loop as it reads them, not in passes over
+    # the n_cases × m × p arrays after.
+    own = len(source) == len(gusts) and bool(up.all())
     parts = []
     work = Work()
     # The unit solutions straight into `into` where nothing is to be scaled or reordered.
@@ -270,12 +276,17 @@ def run_gust_batch(
         lateral = direction == "lateral"
         E = linear.E_lateral if lateral else linear.E
         F = outputs.F_lateral if lateral else outputs.F
+        # The exponential of [A E; 0 0] with a column per strip, as fly_gust's: the rounding
+        # noise of outputs that are 0 in exact arithmetic (the plunge in a lateral gust)
+        # stays fly_gust's (2e-13 m/s; 6e-13 with the strips of equal delay merged first).
         Phi, Gamma = discretize(closed, E, dt)
         gradients = np.array([distinct[j][0] for j in chosen])
         fronts = np.array([distinct[j][1] for j in chosen])
+        scale = amplitude[source[chosen]] if own else None
         high, low, done = _advance(Phi, Gamma, outputs.C, F, times, x_path, speed, gradients,
-                                   fronts, block_elements, picked,
-                                   into if alone else None)  # fmt: skip
+                                   fronts,
+                                   block_elements, picked, into if alone else None, scale,
+                                   offset[picked] if own else None)  # fmt: skip
         parts.append((chosen, high, low))
         work += done
     if len(parts) == 1:  # one direction: the arrays as they come, no copies
@@ -289,8 +300,6 @@ def run_gust_batch(
         unit_max, unit_arg_max, unit_at_max = unit_max[back], unit_arg_max[back], unit_at_max[back]
         unit_min, unit_arg_min, unit_at_min = unit_min[back], unit_arg_min[back], unit_at_min[back]
 
-    amplitude = np.array([float(g.amplitude) for g in gusts])
-    up = amplitude >= 0.0
     # A negative amplitude turns the unit solution upside down: its min becomes the max.
     # The offset is not scaled: total = 1-g + amplitude × unit increment.
     a2, u2 = amplitude[:, None], up[:, None]
@@ -298,16 +307,11 @@ def run_gust_batch(
     minimum = offset + a2 * np.where(u2, unit_min[solution], unit_max[solution])
     index_of_max = np.where(u2, unit_arg_max[solution], unit_arg_min[solution])
     index_of_min = np.where(u2, unit_arg_min[solution], unit_arg_max[solution])
-    if len(source) == len(gusts) and up.all():
-        # Every case its own solution, none upside down: scaled in place (arrays of n_cases ×
-        # m × p; each pass over them counts).
+    if own:  # the inner loop wrote them as totals
         at_max, at_min = unit_at_max, unit_at_min
         if into is not None and at_max is not into[0]:
             into[0][...], into[1][...] = at_max, at_min
             at_max, at_min = into
-        for values in (at_max, at_min):
-            values *= amplitude[:, None, None]
-            values += offset[picked]
     else:
         at_max = _scaled(unit_at_max, unit_at_min, solution, amplitude, offset[picked])
         at_min = _scaled(unit_at_min, unit_at_max, solution, amplitude, offset[picked])
@@ -645,15 +649,17 @@ def _advance(
     block_elements: int,
     picked: NDArray[np.int_],
     into: tuple[NDArray[np.float64], NDArray[np.float64]] | None,
+    scale: NDArray[np.float64] | None,
+    base: NDArray[np.float64] | None,
 ) -> tuple[tuple[NDArray, NDArray, NDArray], tuple[NDArray, NDArray, NDArray], Work]:
     # Unit-amplitude solutions of one direction, each a column; returns for the max and the
-    # min: the (c, m) extremes, their samples and the (c, m, p) correlated values there;
-    # and the work done.
+    # min: the (c, m) extremes, their samples and the (c, m, p) correlated values there
+    # (base + scale × unit where those are given); and the work done.
     n, m = Phi.shape[0], C.shape[0]
     lead = float(x_path.max())
     delays = (lead - x_path) / speed
     dt = float(times[1] - times[0])
-    steps = max(1, min(MAX_STEPS, block_elements // (max(m, n, len(x_path)) * CHUNK)))
+    steps = max(1, min(MAX_STEPS, block_elements // (max(m, n, len(delays)) * CHUNK)))
     # Columns in order of the gust's arrival and length, so that a chunk's gusts are on the
     # aircraft in the same blocks and it is idle (lifted, or skipped) in the others.
     order = np.lexsort((gradients, fronts))
@@ -661,7 +667,8 @@ def _advance(
     high, low, work = advance(Discrete(Phi, Gamma, C, F, dt), len(times), delays, lead, speed,
                               gradients[order], fronts[order], picked, steps,
                               into if ordered else None,
-                              window_elements=block_elements)  # fmt: skip
+                              scale=None if scale is None else scale[order],
+                              offset=base)  # fmt: skip
     if ordered:  # already in order: no copies
         return (high.value, high.index, high.at), (low.value, low.index, low.at), work
     back = np.argsort(order)
