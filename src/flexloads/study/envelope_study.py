@@ -60,6 +60,9 @@ U_REF_ALTITUDE = (0.0, 18288.0)  # m: CS-25.341(a)(5)'s table of U_ref
 # A mass case's and a flight point's names are parts of every case name (NAME_PATTERN of
 # the study file: at most 64 characters in all).
 PART_PATTERN = r"^[A-Za-z][A-Za-z0-9]{0,15}$"
+# Gradients closer than this are one gust typed twice (a typo), not two gusts (m): their
+# responses differ by less than the engine's rounding, and their case names would be one.
+SAME_GRADIENT = 1e-6
 
 
 class Gusts(Table):
@@ -79,8 +82,13 @@ class Gusts(Table):
         for i, h in enumerate(value):
             if not low <= h <= high:
                 raise ValueError(f"entry {i} = {h:g} m lies outside CS-25's [{low:g}, {high:g}] m")
-        if len(set(value)) != len(value):
-            raise ValueError("a gradient is repeated")
+        for i, h in enumerate(value):
+            for j in range(i):
+                if abs(h - value[j]) <= SAME_GRADIENT:
+                    # repr: every digit typed (":g" would print 50.0000001 as 50)
+                    raise ValueError(f"entries {j} and {i} ({value[j]!r} and {h!r} m) are "
+                                     f"within {SAME_GRADIENT:g} m of each other: the same "
+                                     f"gust given twice; give it once")  # fmt: skip
         return value
 
     @model_validator(mode="after")
@@ -323,6 +331,7 @@ def envelope_study_from_document(data: dict[str, Any], text: str, source: str, f
         length = max(gust_path_length(variant) for _, variant in mass_cases)
         _check_span(study, length, points, source)
         _check_step(study, points, source)
+    _check_case_names(study, mass_cases, points, source)
     _check_histories(study, mass_cases, points, source)
     return EnvelopeStudyFile(study, name, source, text, model_path,
                              model_path.read_text(encoding="utf-8"), mass_cases,
@@ -461,6 +470,29 @@ def _case_names(study: EnvelopeStudy, mass_cases: tuple[tuple[str, Aircraft], ..
     signs = [1 if d == "up" else -1 for d in study.gusts.directions]
     return [gust_name(m, p, h, s) for m, _ in mass_cases for p in points
             for h in study.gusts.gradients for s in signs]  # fmt: skip
+
+
+def _check_case_names(study: EnvelopeStudy, mass_cases: tuple[tuple[str, Aircraft], ...],
+                      points: tuple[FlightPoint, ...], source: str) -> None:  # fmt: skip
+    # The cases are asked for by name (histories) and reported by name (envelope_case,
+    # hull_case): two cases of one name would make either ambiguous. Gradients further apart
+    # than SAME_GRADIENT can still share their name's 6 significant digits (gust_name).
+    signs = [1 if d == "up" else -1 for d in study.gusts.directions]
+    seen: dict[str, float] = {}
+    for m, _ in mass_cases:
+        for p in points:
+            for h in study.gusts.gradients:
+                for s in signs:
+                    name = gust_name(m, p, h, s)
+                    if name in seen and seen[name] != h:
+                        raise ModelError(source, "gusts.gradients", f"{seen[name]!r} and {h!r} "
+                                         f"m give one case name, {name} (a name keeps 6 "
+                                         f"significant digits of H): make them differ "
+                                         f"within those")  # fmt: skip
+                    if name in seen:  # the schema keeps every other part of a name unique
+                        raise ModelError(source, "gusts", f"two cases are named {name}")
+                    seen[name] = h
+    # A continuous case's name ends in _turbulence, never _up or _down: no gust's.
 
 
 def _check_histories(study: EnvelopeStudy, mass_cases: tuple[tuple[str, Aircraft], ...],
