@@ -334,6 +334,13 @@ def main() -> None:
     print(f"numpy 1000 x 1000 matrix product: {rates[1] / 1e9:.1f} Gflop/s at 1 thread, "
           f"{rates[2] / 1e9:.1f} at 2")  # fmt: skip
     full, reduced = build()
+    # The engine's compiled inner loop (flexloads.envelope.kernel) is compiled, or loaded
+    # from numba's cache, at its first call in a process: timed here, outside the repeats.
+    start = time.perf_counter()
+    sweep(reduced, _gusts(reduced.model, reduced.trim, 2))
+    out["first_call_s"] = time.perf_counter() - start
+    print(f"first call (the inner loop compiled or loaded from numba's cache, 2 cases): "
+          f"{out['first_call_s']:.2f} s")  # fmt: skip
     runs = []
     for threads in (1, 2):
         runs.append(engine_run(reduced, 1000, threads, repeats, rates))

@@ -215,16 +215,18 @@ def advance(
     base = np.ascontiguousarray(np.zeros(p) if offset is None else offset, dtype=np.float64)
     if factor.shape != (c,) or base.shape != (p,):
         raise ValueError(f"scale and offset must have shapes ({c},) and ({p},)")
+    # Chunks of equal size, at most CHUNK: 71 cases as 36 + 35, not 64 + 7 (a chunk's
+    # products are as wide as its cases, and narrow ones run at a fraction of the rate).
+    width = -(-c // -(-c // CHUNK))
     # Reused by every chunk: the ring of the last blocks' outputs and the running sums.
-    width = min(CHUNK, c)
     ring = np.empty((max(1, ring_slots), steps * width * m))
     strips = len(tau)
     sums = (np.empty((strips + 1, n)), np.empty((width, strips + 1, n)),
             np.empty((width, strips + 1, n)), np.empty((strips + 1, m)),
             np.empty((width, strips + 1, m)), np.empty((width, strips + 1, m)))  # fmt: skip
     recursed = lifted = skipped = blocks = 0
-    for lo in range(0, c, CHUNK):
-        k = slice(lo, min(lo + CHUNK, c))
+    for lo in range(0, c, width):
+        k = slice(lo, min(lo + width, c))
         size = k.stop - k.start
         counts = advance_chunk(Phi_T, C_T, power_T, lifted_rows, Gamma_T, F_T, tau,
                                float(lead), float(speed), gradients[k], fronts[k],
