@@ -109,13 +109,16 @@ def _run(args: argparse.Namespace) -> int:
     path = Path(args.study) if args.study else bundled_envelope_study()
     args.model = str(path)  # named by cli.main in a trim failure
     study = load_envelope_study(path)
+    out = Path(args.out)
+    report = None if args.report is None else (
+        Path(args.report) if args.report else out / f"{study.name}.html")  # fmt: skip
+    check_output_paths(out, study.name, report)  # before any task runs
     tasks = envelope_tasks(study)
 
     def progress(state: Progress) -> None:
         if not getattr(args, "quiet", False):  # every sub-command's --quiet (flexloads.cli)
             print(f"envelope: {format_progress(state)}", file=sys.stderr, flush=True)
 
-    out = Path(args.out)
     partials = run_tasks(tasks, run_flight_point, out / f"{study.name}.chunks",
                          identity=study.identity, resume=args.resume,
                          scheduler=args.scheduler, workers=args.workers,
@@ -124,11 +127,49 @@ def _run(args: argparse.Namespace) -> int:
     written = write_netcdf(envelope, out / f"{study.name}.nc")
     _print_table(envelope)
     print(f"{envelope.attrs['n_cases']} cases; envelope written to {written}")
-    if args.report is not None:
+    if report is not None:
         # From the file as written, as `flexloads report ENVELOPE.nc` builds it.
-        target = Path(args.report) if args.report else written.with_suffix(".html")
-        print(f"report written to {write_envelope_report(target, open_results(written))}")
+        print(f"report written to {write_envelope_report(report, open_results(written))}")
     return 0
+
+
+def check_output_paths(out: Path, name: str, report: Path | None = None) -> None:
+    """Refuse, before any work, output paths of a study that its run could not write.
+
+    ``DIR/<name>.chunks`` must be a folder or absent (each finished task is written into
+    it), ``DIR/<name>.nc`` and the report a regular file or absent (each replaced
+    atomically at the end). `check_output_folder` has already checked ``DIR`` itself.
+
+    Parameters
+    ----------
+    out : Path
+        The ``--out`` folder.
+    name : str
+        The study's name (`EnvelopeStudyFile.name`).
+    report : Path or None, optional
+        The report's file, where one is asked for.
+
+    Raises
+    ------
+    ModelError
+        One line naming ``--out`` (``--report`` for a given report file), the path and
+        the problem.
+    """
+    chunks = out / f"{name}.chunks"
+    if chunks.exists() and not chunks.is_dir():
+        raise ModelError("command line", "--out", f"{chunks} is a file, not a folder: the "
+                         "run writes its finished tasks into that folder; move the file "
+                         "or give another --out")  # fmt: skip
+    default_report = out / f"{name}.html"
+    for field, path in (("--out", out / f"{name}.nc"),
+                        ("--out" if report == default_report else "--report", report)):  # fmt: skip
+        if path is None or not path.exists():
+            continue
+        what = "a folder" if path.is_dir() else "not a regular file" if not path.is_file() else ""
+        if what:
+            raise ModelError("command line", field, f"{path} is {what}: the run would replace "
+                             "it with its file at the end; move it or give another "
+                             f"{field}")  # fmt: skip
 
 
 def _attributes(study: EnvelopeStudyFile, args: argparse.Namespace) -> dict[str, Any]:
