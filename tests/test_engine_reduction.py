@@ -110,3 +110,46 @@ def test_strips_in_any_order_give_the_same_extremes(case):
     reference = advance(system, SAMPLES, delays, LEAD, SPEED, gradients, fronts, picked, 7)
     np.testing.assert_array_equal(high.index, reference[0].index)
     np.testing.assert_array_equal(low.index, reference[1].index)
+
+
+@pytest.mark.parametrize("slots", [1, 2, 50])
+def test_correlated_rows_read_from_any_ring_are_the_history_s(case, slots):
+    # The correlated outputs at a running extreme are read when the block holding it leaves
+    # the ring of the last `slots` blocks (or at the chunk's end): a ring of one block reads
+    # at every block, a ring longer than the span only at the end; the same values, bit for
+    # bit (they are copies of the same block's outputs), and the history's.
+    system, delays, gradients, fronts, picked, y = case
+    high, low, _ = advance(system, SAMPLES, delays, LEAD, SPEED, gradients, fronts, picked, 7,
+                           ring_slots=slots)  # fmt: skip
+    reference = advance(system, SAMPLES, delays, LEAD, SPEED, gradients, fronts, picked, 7)
+    for ours, theirs in zip((high, low), reference[:2], strict=True):
+        np.testing.assert_array_equal(ours.index, theirs.index)
+        np.testing.assert_array_equal(ours.at, theirs.at)
+    scale = np.abs(y).max(axis=(0, 2))
+    scale[scale == 0.0] = 1.0
+    cases = np.arange(len(gradients))
+    for extreme in (high, low):
+        history_at = y[extreme.index[:, :, None], picked[None, None, :], cases[:, None, None]]
+        assert np.all(np.abs(extreme.at - history_at) <= 1e-12 * scale[picked])
+
+
+def test_correlated_rows_written_as_totals_are_offset_plus_scaled_units(case):
+    # With a scale per case (the amplitude) and an offset per correlated output (its 1-g
+    # value) the correlated rows are offset + scale × the unit rows, at the same samples;
+    # at a sample before the gusts arrive (unit value 0) they are the offset.
+    system, delays, gradients, fronts, picked, _ = case
+    rng = np.random.default_rng(3)
+    scale = rng.uniform(0.5, 9.0, len(gradients))
+    offset = rng.standard_normal(len(picked))
+    unit = advance(system, SAMPLES, delays, LEAD, SPEED, gradients, fronts, picked, 7)
+    total = advance(system, SAMPLES, delays, LEAD, SPEED, gradients, fronts, picked, 7,
+                    scale=scale, offset=offset)  # fmt: skip
+    for u, t in zip(unit[:2], total[:2], strict=True):
+        np.testing.assert_array_equal(u.value, t.value)
+        np.testing.assert_array_equal(u.index, t.index)
+        np.testing.assert_allclose(t.at, offset + scale[:, None, None] * u.at, rtol=1e-15,
+                                   atol=1e-15 * np.abs(offset).max())  # fmt: skip
+    # Row 6 of C and F is 0: every sample ties, the extreme is at sample 0, before the gusts.
+    np.testing.assert_array_equal(
+        total[0].at[:, 6, :], np.broadcast_to(offset, (len(gradients), len(picked)))
+    )
