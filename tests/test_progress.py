@@ -249,9 +249,9 @@ def test_the_plain_summary_table_keeps_its_columns_byte_for_byte(capsys) -> None
 # The sub-commands that run one case through the library's run_case, each as small as it
 # goes: their stages drawn on a terminal, nothing off one, a plain line a stage with -v.
 ONE_CASE_COMMANDS = {
-    "gust": ["gust", "twinjet", "--time", "0.1", "--dt", "0.01"],
+    "gust": ["gust", "twinjet", "--time", "0.1", "--dt", "0.005"],
     "turbulence": ["turbulence", "twinjet"],
-    "loads": ["loads", "twinjet", "--time", "0.1", "--dt", "0.01", "--station",
+    "loads": ["loads", "twinjet", "--time", "0.1", "--dt", "0.005", "--station",
               "right_wing@root"],
     "trim": ["trim", "twinjet"],
     "flutter": WING_FLUTTER,
