@@ -142,11 +142,14 @@ def test_history_figure_draws_the_named_case_and_reaches_its_extremes(
 
 def test_the_page_renders_every_image_without_errors(page: dict, envelope: xr.Dataset) -> None:
     images = page["images"]
-    assert len(images) == envelope.sizes["station"] + 1  # the potatoes, the histories
+    # the potatoes of the stations with a hull that is not rounding noise, the histories
+    plotted = int((envelope["hull_noise"].values == 0).any(axis=1).sum())
+    assert plotted == 1  # the fin's hulls are rounding noise (tests/test_envelope_noise_hulls.py)
+    assert len(images) == plotted + 1
     assert all(complete and width > 0 for complete, width, _ in images), images
     assert page["errors"] == []
     widths = page["widths"]
-    assert len(widths) == envelope.sizes["station"]
+    assert len(widths) == plotted
     assert all(shown == natural for shown, natural in widths), widths
     assert all(src.startswith("data:image/png;base64,") for _, src in page["sources"])
     assert "http://" not in page["html"] and "https://" not in page["html"]
@@ -190,9 +193,12 @@ def test_vertex_tables_and_hover_titles_name_every_vertex(page: dict, envelope: 
     pairs = [str(p) for p in envelope["pair"].values]
     total = 0
     for s in range(envelope.sizes["station"]):
-        titles = [t for _, t in page["areas"][f"map-potato-{s}"]]
+        titles = [t for _, t in page["areas"].get(f"map-potato-{s}", [])]
         for p, pair in enumerate(pairs):
             n = int(envelope["hull_size"].values[s, p])
+            if envelope["hull_noise"].values[s, p]:  # rounding noise: no vertices, no table
+                assert n == 0 and f"hull-{s}-{pair}" not in page["tables"]
+                continue
             rows = page["tables"][f"hull-{s}-{pair}"]
             assert len(rows) == n
             for k, row in enumerate(rows):

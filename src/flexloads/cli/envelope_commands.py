@@ -19,12 +19,12 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import xarray as xr
 
-from flexloads import __version__
+from flexloads import __version__, plots
 from flexloads.cli.common import Bounded, check_output_file, check_output_folder
 from flexloads.envelope.execution import Progress, format_progress, run_tasks
+from flexloads.envelope.hull import rounding_noise, without_noise_hulls
 from flexloads.envelope.sweep import envelope_dataset, merge_envelopes, run_flight_point
 from flexloads.model import ModelError
 from flexloads.report.envelope import write_envelope_report
@@ -39,7 +39,6 @@ BUNDLED = "cs25_envelope.toml"
 WORKERS = Bounded(1, 256, integer=True)
 # The loads of the table (the lateral ones too where a station has them).
 TABLE_LOADS = ("shear", "bending", "torsion", "lateral_shear", "lateral_bending")
-NOISE = 1e-9  # of the largest load of the same unit in the table
 
 
 def register(sub: Any) -> None:
@@ -124,6 +123,8 @@ def _run(args: argparse.Namespace) -> int:
                          scheduler=args.scheduler, workers=args.workers,
                          progress=progress)  # fmt: skip
     envelope = envelope_dataset(merge_envelopes(partials), _attributes(study, args))
+    # A hull with a load of rounding noise on an axis is no result: no vertices, flagged.
+    envelope = without_noise_hulls(envelope, plots.ENVELOPE_NOISE)
     written = write_netcdf(envelope, out / f"{study.name}.nc")
     _print_table(envelope)
     print(f"{envelope.attrs['n_cases']} cases; envelope written to {written}")
@@ -199,11 +200,12 @@ def _attributes(study: EnvelopeStudyFile, args: argparse.Namespace) -> dict[str,
 
 def _print_table(envelope: xr.Dataset) -> None:
     # Per station and load: the envelope's max and min of the total load and their cases.
-    # A load that stays within NOISE of the largest load of its unit (a fin's in a vertical
-    # gust of a symmetric aircraft, ~1e-7 N m) is rounding noise: no extreme, no case.
+    # A load that stays within plots.ENVELOPE_NOISE of the largest load of its unit (a
+    # fin's in a vertical gust of a symmetric aircraft, ~1e-7 N m) is rounding noise: no
+    # extreme, no case (the report's test, flexloads.envelope.hull.rounding_noise).
     values = envelope["envelope_load"].values
     units = envelope["load_units"].values.astype(str)
-    largest = {u: np.nanmax(np.abs(values[:, units == u])) for u in set(units)}
+    noise = rounding_noise(values, units, plots.ENVELOPE_NOISE)
     rows = []
     for k, station in enumerate(envelope["station"].values):
         for load in TABLE_LOADS:
@@ -213,7 +215,7 @@ def _print_table(envelope: xr.Dataset) -> None:
                 continue
             unit = units[i]
             cases = envelope["envelope_case"].values[k, i]
-            if max(abs(high), abs(low)) <= NOISE * largest[unit]:
+            if noise[k, i]:
                 rows.append((str(station), f"{load} ({unit})", "0", "(rounding noise)", "0",
                              "(rounding noise)"))  # fmt: skip
                 continue

@@ -18,6 +18,7 @@ import numpy as np
 import xarray as xr
 
 from flexloads import plots
+from flexloads.envelope.hull import noise_hulls, rounding_noise
 from flexloads.files import write_text_atomically
 from flexloads.report.html import (
     _figure_html,
@@ -100,9 +101,10 @@ def envelope_rows(envelope: xr.Dataset) -> list[list[str]]:
         its time (s; ``–`` for a continuous case) and the five correlated loads at that
         instant (``correlated`` order). Numbers to six digits; a value at most
         `flexloads.plots.ENVELOPE_NOISE` of the largest envelope load of its unit (every
-        station; both extremes of the row within it) is rounding noise: shown ``0``, its
-        case as ``(rounding noise)`` (the file keeps it); correlated loads against the
-        largest of their own unit.
+        station; both extremes of the row within it:
+        `flexloads.envelope.hull.rounding_noise`) is rounding noise: shown ``0``, its case
+        as ``(rounding noise)`` (the file keeps it); correlated loads against the largest
+        of their own unit.
     """
     loads = [str(v) for v in envelope["load"].values]
     units = [str(v) for v in envelope["load_units"].values]
@@ -110,6 +112,8 @@ def envelope_rows(envelope: xr.Dataset) -> list[list[str]]:
     correlated = [str(v) for v in envelope["correlated"].values]
     largest = _largest_of_units(envelope)
     values = envelope["envelope_load"].values
+    # as the command's table: the row (max and min) is noise or neither is
+    noise = rounding_noise(values, units, plots.ENVELOPE_NOISE)
     rows = []
     for s, station in enumerate(envelope["station"].values):
         for i, load in enumerate(loads):
@@ -118,9 +122,8 @@ def envelope_rows(envelope: xr.Dataset) -> list[list[str]]:
                 if math.isnan(value):
                     continue
                 scale = largest[units[i]]
-                # as the command's table: the row (max and min) is noise or neither is
-                noise = np.nanmax(np.abs(values[s, i])) <= plots.ENVELOPE_NOISE * scale
-                case = NOISE_CASE if noise else str(envelope["envelope_case"].values[s, i, e])
+                case = (NOISE_CASE if noise[s, i]
+                        else str(envelope["envelope_case"].values[s, i, e]))  # fmt: skip
                 time = float(envelope["envelope_time"].values[s, i, e])
                 at = envelope["envelope_correlated"].values[s, i, e]
                 rows.append([str(station), f"{load} ({units[i]})", str(extreme),
@@ -258,6 +261,22 @@ def vertex_rows(envelope: xr.Dataset, station: int, pair: int) -> list[list[str]
             for k in range(x.size)]  # fmt: skip
 
 
+def _pairs_view(envelope: xr.Dataset, keep: list[int]) -> xr.Dataset:
+    # potato_figure draws every pair of the Dataset it is given; the clouds' support points
+    # (case_support_*) are read by the pair's place among all pairs
+    # (flexloads.envelope.sweep.hull_points), so they keep every pair, under another name.
+    if len(keep) == envelope.sizes["pair"]:
+        return envelope
+    supports = [k for k in envelope.data_vars
+                if str(k).startswith("case_support") and "pair" in envelope[k].dims]  # fmt: skip
+    view = envelope.drop_vars(supports).isel(pair=keep)
+    for k in supports:
+        variable = envelope[k].variable
+        dims = tuple("every_pair" if d == "pair" else d for d in variable.dims)
+        view[k] = xr.Variable(dims, variable.values, variable.attrs)
+    return view
+
+
 def _potato_html(envelope: xr.Dataset, station: int) -> str:
     name = str(envelope["station"].values[station])
     figure = plots.potato_figure(envelope, station)
@@ -267,9 +286,12 @@ def _potato_html(envelope: xr.Dataset, station: int) -> str:
         f'<area shape="circle" coords="{px},{py},5" title="{html.escape(title, quote=True)}" '
         f'alt="{html.escape(title, quote=True)}">'
         for px, py, title in plots.vertex_pixels(figure, envelope, station, DPI))  # fmt: skip
-    caption = (f"Correlated loads at {name}: the convex hulls of the (bending, torsion) and "
-               "(shear, bending) loads over every case, the envelope's max and min marked "
-               "with their cases (hover a vertex for its case)")  # fmt: skip
+    drawn = " and ".join(f"({x}, {y})" for x, y in zip(envelope["hull_x_load"].values,
+                                                         envelope["hull_y_load"].values,
+                                                         strict=True))  # fmt: skip
+    caption = (f"Correlated loads at {name}: the convex hulls of the {drawn} loads over "
+               "every case, the envelope's max and min marked with their cases (hover a "
+               "vertex for its case)")  # fmt: skip
     alt = html.escape(caption, quote=True)
     return (f'<figure id="figure-{identifier}" class="potato">'
             f'<img src="data:image/png;base64,{data}" alt="{alt}" usemap="#map-{identifier}">'
@@ -291,7 +313,9 @@ def build_envelope_report(envelope: xr.Dataset) -> str:
         The page: the study's settings (table ``study``, `study_rows`), the envelope
         (``envelope``, `envelope_rows`), per station its potato plot (PNG, base64, an
         image map titling each hull vertex) and its vertices per pair
-        (``hull-<station index>-<pair>``, `vertex_rows`), the named cases' histories
+        (``hull-<station index>-<pair>``, `vertex_rows`) — a pair with a load of rounding
+        noise (`flexloads.envelope.hull.noise_hulls`) neither plotted nor tabled, a line
+        saying so instead (``p.noise``) —, the named cases' histories
         (`flexloads.plots.envelope_history_figure`) where the file has them, the
         provenance and the study file's text.
     """
@@ -310,10 +334,20 @@ def build_envelope_report(envelope: xr.Dataset) -> str:
                         numeric=3))  # fmt: skip
     parts.append('<h2 id="section-potatoes">Correlated loads</h2>')
     pairs = [str(p) for p in envelope["pair"].values]
+    noise = noise_hulls(envelope, plots.ENVELOPE_NOISE)
     for s, station in enumerate(envelope["station"].values):
         parts.append(f"<h3>{html.escape(str(station))}</h3>")
-        parts.append(_potato_html(envelope, s))
-        for p, pair in enumerate(pairs):
+        keep = [p for p in range(len(pairs)) if not noise[s, p]]
+        if keep:
+            parts.append(_potato_html(_pairs_view(envelope, keep), s))
+        for p in range(len(pairs)):
+            if noise[s, p]:
+                parts.append(f'<p class="noise">{html.escape(str(station))}, '
+                             f"{html.escape(pairs[p])}: a load of the pair is rounding noise "
+                             f"(at most {plots.ENVELOPE_NOISE:g} of the largest of its unit): "
+                             "no hull, no cases.</p>")  # fmt: skip
+        for p in keep:
+            pair = pairs[p]
             x_load = str(envelope["hull_x_load"].values[p])
             y_load = str(envelope["hull_y_load"].values[p])
             header = ["vertex", f"{x_load} ({envelope['hull_x_units'].values[p]})",
