@@ -1,15 +1,24 @@
 """`flexloads envelope --out DIR` checks the paths it will write before any task runs:
 ``DIR/<name>.chunks`` a file, ``DIR/<name>.nc`` or the default report ``DIR/<name>.html``
 a folder are refused in one line naming the path and the problem, exit 2, and the sweep
-(`run_tasks`) is never started."""
+(`run_tasks`) is never started. And the example of docs/command-line.md ("`flexloads
+envelope`") runs as written and gives the numbers the page quotes."""
 
 from __future__ import annotations
 
+import os
+import re
+import shutil
+import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from flexloads.cli import envelope_commands, main
+from flexloads.results import open_results
+
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "command-line.md"
 
 STUDY = """
 name = "paths"
@@ -79,3 +88,27 @@ def test_a_folder_where_a_result_file_goes_is_refused_up_front(tmp_path, sweep, 
                     "--report"], capsys)  # fmt: skip
     assert f"{target} is a folder" in err and "--out" in err, err
     assert sweep == [] and target.is_dir()
+
+
+def test_the_command_line_pages_example_runs_as_written(tmp_path) -> None:
+    text = DOCS.read_text(encoding="utf-8")
+    section = text[text.index("## `flexloads envelope`") :]
+    section = section[: section.index("\n## ", 1)]
+    (block,) = re.findall(r"^```bash\n(.*?)^```", section, flags=re.DOTALL | re.MULTILINE)
+    assert shutil.which("flexloads"), "the console script is installed with the package"
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+    done = subprocess.run(["bash", "-e", "-c", block], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    out = tmp_path / "out"
+    assert (out / "small.html").is_file() and (out / "small.chunks" / "manifest.json").is_file()
+    assert "envelope: cases 4/4 (100 %), 4 resumed" in done.stderr, done.stderr
+    # the numbers the page quotes, from the file
+    envelope = open_results(out / "small.nc")
+    loads = [str(v) for v in envelope["load"].values]
+    high, low = envelope["envelope_load"].values[0, loads.index("bending")]
+    assert f"{low:.6g}" == "-307953" and f"{high:.6g}" == "163365"
+    assert [str(c) for c in envelope["envelope_case"].values[0, loads.index("bending")]] == [
+        "model_cruise_VC_H60_up", "model_cruise_VC_H60_down"]  # fmt: skip
+    assert int(np.sum(envelope["hull_noise"].values)) == 3
+    assert "−307953 N m (`model_cruise_VC_H60_down`) to 163365 N m" in section.replace("\n", " ")
