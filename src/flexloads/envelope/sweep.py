@@ -29,11 +29,11 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from flexloads.atmosphere import isa
-from flexloads.control.lqr import lqr_gain, lqr_weights
+from flexloads.control.lqr import LQRError, lqr_gain, lqr_weights
 from flexloads.dynamics.eom import FlightModel, build_flight_model, gust_points
 from flexloads.dynamics.gust_inputs import strip_delays_along_path
 from flexloads.dynamics.linearize import LinearModel, linearize
-from flexloads.dynamics.trim import TrimCondition, TrimResult, trim
+from flexloads.dynamics.trim import TrimCondition, TrimError, TrimResult, trim
 from flexloads.envelope.engine import (
     BatchResult,
     SweepResult,
@@ -51,6 +51,7 @@ from flexloads.gust import (
     reference_gust_velocity,
 )
 from flexloads.loads.stations import MonitoringStation
+from flexloads.model import ModelError
 from flexloads.model.schema import Aircraft
 from flexloads.outputs import (
     STATION_LOADS,
@@ -75,6 +76,9 @@ SUPPORTS: tuple[str, ...] = tuple(f"{e} {a:g}deg" for a in SUPPORT_ANGLES for e 
 # Largest correlated-load result of one engine call (bytes): the cases of a flight point go
 # to the engine in calls of at most this much.
 RESULT_BYTES = 64_000_000
+# How `flexloads.envelope.engine.run_gust_sweep`'s refusal of a step that does not converge
+# begins (a plain ValueError there).
+STEP_NOT_CONVERGED = "gust step not converged"
 LOAD_UNITS = {"shear": "N", "bending": "N m", "torsion": "N m", "lateral_shear": "N",
               "lateral_bending": "N m"}  # fmt: skip
 
@@ -442,6 +446,99 @@ def task_gusts(task: FlightPointTask, model: FlightModel) -> list[OneMinusCosine
     return [OneMinusCosineGust(c.amplitude, c.gradient, front=front) for c in task.cases]
 
 
+class StepNotConvergedError(UnstableCaseError):
+    """The engine's time step of a flight point's gusts did not converge (no answer there).
+
+    `flexloads.envelope.engine.run_gust_sweep` halves a batch's step until its peak loads
+    settle and otherwise refuses; this is that refusal as a domain error, its message
+    naming the flight point and mass case. A subclass of `UnstableCaseError` so that the
+    command line's mapping of good input without an answer (one line, exit status 1)
+    takes it; it is not a statement about the roots.
+    """
+
+
+def flight_point_name(task: FlightPointTask) -> str:
+    """The words that name a task's flight point and mass case in its errors.
+
+    Parameters
+    ----------
+    task : FlightPointTask
+        The flight point.
+
+    Returns
+    -------
+    str
+        E.g. ``flight point high (7620 m, 250 m/s TAS, VC), mass case full``.
+    """
+    return (f"flight point {task.point} ({task.altitude:g} m, {task.airspeed:g} m/s TAS, "
+            f"{task.speed}), mass case {task.mass_case}")  # fmt: skip
+
+
+def growing_root(closed: NDArray[np.float64]) -> complex | None:
+    """The fastest-growing root of a loop, by the one criterion, or None when none grows.
+
+    `flexloads.stability.roots.unstable_roots` at `root_scale`: a root whose real part is
+    within round-off of zero (the free aircraft's position and heading, exactly 0) is
+    neutral, not growing.
+
+    Parameters
+    ----------
+    closed : ndarray, shape (n, n)
+        The loop's state matrix (1/s): A open loop, A − B G closed.
+
+    Returns
+    -------
+    complex or None
+        The unstable root of largest real part (1/s).
+    """
+    roots = np.linalg.eigvals(closed).astype(np.complex128)
+    growing = roots[unstable_roots(roots, root_scale(roots))]
+    return None if not growing.size else complex(growing[np.argmax(growing.real)])
+
+
+def unbounded_gust_problem(closed: NDArray[np.float64], open_loop: bool,
+                           what: str = "the gust loads") -> str | None:  # fmt: skip
+    """Why a loop's discrete-gust loads have no bound, or None when none of its roots grows.
+
+    Parameters
+    ----------
+    closed : ndarray, shape (n, n)
+        The loop's state matrix (1/s).
+    open_loop : bool
+        Whether it is the open loop (for the words).
+    what : str, optional
+        What grows, for the words.
+
+    Returns
+    -------
+    str or None
+        ``the open loop is unstable (root +8.359 ± 11.81i 1/s): the gust loads would grow
+        without bound``.
+    """
+    worst = growing_root(closed)
+    if worst is None:
+        return None
+    loop = "open" if open_loop else "closed"
+    return (f"the {loop} loop is unstable (root {worst.real:+.4g} ± {abs(worst.imag):.4g}i "
+            f"1/s): {what} would grow without bound")  # fmt: skip
+
+
+def closed_loop(point: PreparedPoint) -> NDArray[np.float64]:
+    """The state matrix the gusts of a flight point are flown with: A, or A − B G.
+
+    Parameters
+    ----------
+    point : PreparedPoint
+        The flight point.
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+        1/s.
+    """
+    return point.linear.A if point.gain is None else point.linear.A - point.linear.B @ point.gain
+
+
 def run_flight_point(task: FlightPointTask) -> xr.Dataset:
     """One flight point's partial envelope: every gust case in one batch.
 
@@ -454,8 +551,28 @@ def run_flight_point(task: FlightPointTask) -> xr.Dataset:
     -------
     xarray.Dataset
         `partial_envelope` of the batch, with the named cases' histories.
+
+    Raises
+    ------
+    flexloads.dynamics.trim.TrimError
+        When the flight point does not trim.
+    flexloads.response.UnstableCaseError
+        When its loop has a growing root (discrete gusts) or a growing or undamped one
+        (continuous turbulence); `StepNotConvergedError` when the engine's step does not
+        converge. Each one line naming the flight point and mass case first
+        (`flight_point_name`), picklable with its type (a dask worker's error comes back
+        as it was raised).
+    flexloads.model.ModelError
+        When the study's LQR weights give no gain there (bad input: exit status 2 at the
+        command line), named by the flight point and ``controller``.
     """
-    return partial_envelope(task, prepare_flight_point(task))
+    try:
+        return partial_envelope(task, prepare_flight_point(task))
+    except (TrimError, UnstableCaseError) as exc:
+        # The same type, the flight point's words first: one line whatever the cause said.
+        raise type(exc)(" ".join(f"{flight_point_name(task)}: {exc}".splitlines())) from None
+    except LQRError as exc:  # the study's weights, as a study case's (flexloads.study.run)
+        raise ModelError(flight_point_name(task), "controller", str(exc)) from None
 
 
 def partial_envelope(task: FlightPointTask, point: PreparedPoint) -> xr.Dataset:
@@ -475,8 +592,17 @@ def partial_envelope(task: FlightPointTask, point: PreparedPoint) -> xr.Dataset:
         case's extreme, N or N m), ``case_time`` (s), ``case_correlated`` (the station's
         total loads at that instant), ``case_load_1g``; the cases' settings along ``case``;
         ``history_load_total`` of the named cases (docs/envelope.md, "The envelope file").
+
+    Raises
+    ------
+    flexloads.response.UnstableCaseError
+        Before any gust is flown, when the loop has a growing root
+        (`unbounded_gust_problem`): every extreme would be at the last sample.
     """
     loads = point.loads
+    problem = unbounded_gust_problem(closed_loop(point), point.gain is None)
+    if problem is not None:  # before any gust is flown: the extremes would be at the end
+        raise UnstableCaseError(problem)
     gusts = task_gusts(task, point.model)
     batch = _extremes(point, gusts, task.times)
     step, span = batch.step, batch.span
@@ -557,8 +683,14 @@ def _reduced(point: PreparedPoint, gusts: list[OneMinusCosineGust],
     loads = point.loads
     batch: BatchResult | SweepResult
     if times is None:
-        batch = run_gust_sweep(point.model, point.trim, point.linear, gusts, gain=point.gain,
-                               outputs=outputs, correlated=kept, offset=offset)  # fmt: skip
+        try:
+            batch = run_gust_sweep(point.model, point.trim, point.linear, gusts,
+                                   gain=point.gain, outputs=outputs, correlated=kept,
+                                   offset=offset)  # fmt: skip
+        except ValueError as exc:  # the engine's own refusal of its step, as a domain error
+            if not str(exc).startswith(STEP_NOT_CONVERGED):
+                raise
+            raise StepNotConvergedError(str(exc)) from None
         step, span = batch.step, batch.span
     else:
         batch = run_gust_batch(point.model, point.trim, point.linear, gusts, times,
@@ -699,6 +831,7 @@ def _station_coords(stations: tuple[MonitoringStation, ...]) -> dict[str, tuple]
                     {"long_name": "max or min of the combined output at angle θ"}),
         "axis": ("axis", ["x", "y"], {"long_name": "axis of a hull pair"}),
         **_hull_coords(),
+        **_scale_units(),
     }  # fmt: skip
 
 
@@ -711,14 +844,18 @@ def _support_variables(support: NDArray[np.float64],
         "case_support_x": (dims, support[..., 0],
                            {"long_name": "load on x (hull_x_load) at the max or min of the "
                             "combined output cos θ x/s_x + sin θ y/s_y",
-                            "units": "N or N m, by pair (hull_x_units)"}),
+                            "units": "N or N m, by pair (hull_x_units)",
+                              "units_coordinate": "hull_x_units"}),
         "case_support_y": (dims, support[..., 1],
                            {"long_name": "load on y (hull_y_load) there",
-                            "units": "N or N m, by pair (hull_y_units)"}),
+                            "units": "N or N m, by pair (hull_y_units)",
+                              "units_coordinate": "hull_y_units"}),
         "case_support_scale": (("case", "station", "pair", "axis"),
                                np.broadcast_to(scale, (n, *scale.shape)).copy(),
                                {"long_name": "s_x, s_y of the combined outputs: sum of |F| "
-                                "over the strips", "units": "N or N m per m s-1, by axis"}),
+                                "over the strips (N or N m per m/s)",
+                                "units": "N s/m or N s, by pair and axis (support_scale_units)",
+                                "units_coordinate": "support_scale_units"}),
     }  # fmt: skip
 
 
@@ -745,13 +882,13 @@ def _settings(task: FlightPointTask, values: dict[str, list]) -> dict[str, tuple
         "gradient": {"long_name": "gust gradient H", "units": "m"},
         "direction": {"long_name": "gust direction (up, down; continuous: both bounds)"},
         "u_ref": {"long_name": "reference gust velocity U_ref (EAS), CS-25.341(a)(5)",
-                  "units": "m s-1"},
+                  "units": "m/s"},
         "fg": {"long_name": "flight-profile alleviation factor F_g", "units": "1"},
         "u_ds": {"long_name": "design gust velocity U_ds (EAS), CS-25.341(a)(4)",
-                 "units": "m s-1"},
-        "amplitude": {"long_name": "gust amplitude flown (TAS, up positive)", "units": "m s-1"},
+                 "units": "m/s"},
+        "amplitude": {"long_name": "gust amplitude flown (TAS, up positive)", "units": "m/s"},
         "u_sigma": {"long_name": "turbulence intensity U_sigma (TAS), CS-25.341(b)(3)",
-                    "units": "m s-1"},
+                    "units": "m/s"},
         "dt": {"long_name": "time step", "units": "s"},
         "span": {"long_name": "time simulated", "units": "s"},
     }  # fmt: skip
@@ -765,7 +902,7 @@ def _settings(task: FlightPointTask, values: dict[str, list]) -> dict[str, tuple
         "case_speed": (("case",), [task.speed] * n,
                        {"long_name": "design speed (VC or VD; U_ref halved at VD)"}),
         "case_airspeed": (("case",), np.full(n, task.airspeed),
-                          {"long_name": "true airspeed", "units": "m s-1"}),
+                          {"long_name": "true airspeed", "units": "m/s"}),
         "case_altitude": (("case",), np.full(n, task.altitude),
                           {"long_name": "ISA altitude", "units": "m"}),
     }  # fmt: skip
@@ -934,7 +1071,8 @@ def _histories(task: FlightPointTask, point: PreparedPoint, gusts: list[OneMinus
                                {"long_name": "total load (1-g + increment) of a named case, "
                                 "by fly_gust", "units": "N or N m, by load (load_units)"}),
         "history_time": (("history", "sample"), times, {"long_name": "time", "units": "s"}),
-    }, coords={"history": ("history", [task.cases[i].name for i in chosen])})  # fmt: skip
+    }, coords={"history": ("history", [task.cases[i].name for i in chosen],
+                           {"long_name": "case whose time history is kept"})})  # fmt: skip
 
 
 def merge_envelopes(partials: Sequence[xr.Dataset]) -> xr.Dataset:
@@ -1110,9 +1248,11 @@ def _hull_variables(merged: xr.Dataset) -> dict[str, tuple]:
     dims = ("station", "pair", "vertex")
     return {
         "hull_x": (dims, hx, {"long_name": "hull vertex: load on x (hull_x_load)",
-                              "units": "N or N m, by pair (hull_x_units)"}),
+                              "units": "N or N m, by pair (hull_x_units)",
+                              "units_coordinate": "hull_x_units"}),
         "hull_y": (dims, hy, {"long_name": "hull vertex: load on y (hull_y_load)",
-                              "units": "N or N m, by pair (hull_y_units)"}),
+                              "units": "N or N m, by pair (hull_y_units)",
+                              "units_coordinate": "hull_y_units"}),
         "hull_case": (dims, hcase.astype(str), {"long_name": "case of the hull vertex"}),
         "hull_instant": (dims, hinstant.astype(str),
                          {"long_name": "extreme of that case at which the vertex was taken"}),
@@ -1133,3 +1273,15 @@ def _hull_coords() -> dict[str, tuple]:
         "hull_y_units": ("pair", [LOAD_UNITS[b] for _, b in HULL_PAIRS],
                          {"long_name": "unit of the load on y"}),
     }  # fmt: skip
+
+
+def _scale_units() -> dict[str, tuple]:
+    # The unit of each s_x, s_y (case_support_scale): its load's per m/s (N/(m/s) = N s/m).
+    per = {"N": "N s/m", "N m": "N s"}
+    return {
+        "support_scale_units": (
+            ("pair", "axis"),
+            [[per[LOAD_UNITS[a]], per[LOAD_UNITS[b]]] for a, b in HULL_PAIRS],
+            {"long_name": "unit of the scale s of each pair and axis"},
+        )
+    }

@@ -28,6 +28,7 @@ from flexloads.control.lqr import LQRError, lqr_gain, lqr_weights
 from flexloads.dynamics.eom import FlightModel, build_flight_model, gust_points
 from flexloads.dynamics.linearize import LinearModel, linearize
 from flexloads.dynamics.trim import TrimError, TrimResult, trim
+from flexloads.envelope.sweep import unbounded_gust_problem
 from flexloads.gust import (
     OneMinusCosineGust,
     continuous_turbulence_intensity,
@@ -38,7 +39,7 @@ from flexloads.loads.stations import MonitoringStation
 from flexloads.model import ModelError
 from flexloads.model.variants import with_elastic_axis_offset
 from flexloads.outputs import STATION_LOADS, StationLoadOutputs, station_load_outputs
-from flexloads.response import fly_gust, turbulence_dataset
+from flexloads.response import UnstableCaseError, fly_gust, turbulence_dataset
 from flexloads.results import open_results, station_coordinates, write_netcdf
 from flexloads.stability.flutter import (
     SweepStartsUnstableError,
@@ -195,12 +196,18 @@ def run_case(
         `flexloads.response.turbulence_dataset`'s, plus the trim variables. Attributes:
         the case's description, method and control; a gust case whose step is coarser
         than the engine's for its gust (`Case.time_step_note`) has ``time_step_note``,
-        the same line it logs as a WARNING on this module's logger.
+        the same line it logs as a WARNING on this module's logger; a gust case without
+        station loads (``station_loads=False``) whose loop has a growing root has
+        ``unstable_note``, logged likewise.
 
     Raises
     ------
     flexloads.dynamics.trim.TrimError
         When the condition does not trim.
+    flexloads.response.UnstableCaseError
+        A gust case with station loads whose loop (A, or A − B G) has a growing root
+        (`flexloads.envelope.sweep.unbounded_gust_problem`): its loads would grow without
+        bound; refused before it is flown, the message naming the case.
     """
     shared = Shared() if shared is None else shared
     report = stage or (lambda _: None)
@@ -248,6 +255,14 @@ def run_case(
         if note is not None:  # the user's step, run as given: said, and kept in the file
             logger.warning("case %s: %s", case.name, note)
             attrs["time_step_note"] = note
+        closed = linear.A if gain is None else linear.A - linear.B @ gain
+        unbounded = unbounded_gust_problem(closed, gain is None)
+        if unbounded is not None and monitors:  # loads that grow to the last sample: refused
+            raise UnstableCaseError(f"case {case.name}: {unbounded}")
+        if unbounded is not None:  # a plain time history: the growth is the answer, said
+            unbounded = unbounded_gust_problem(closed, gain is None, "the response")
+            logger.warning("case %s: %s", case.name, unbounded)
+            attrs["unstable_note"] = unbounded
         # Whole steps covering the span (never short of it); 1e-9 absorbs round-off.
         steps = math.ceil(case.time / dt - 1e-9)
         times = np.asarray(dt * np.arange(steps + 1), dtype=np.float64)
@@ -766,7 +781,8 @@ def study_dataset(study: StudyFile, results: dict[str, xr.Dataset]) -> xr.Datase
         ``settings_json`` (every case's settings as JSON) and each setting as
         ``<case>__<key>`` (`case_settings`), with ``<case>__description``,
         ``<case>__control``, ``<case>__method`` and (a gust whose step is coarser than
-        the engine's) ``<case>__time_step_note`` from the case's own Dataset.
+        the engine's) ``<case>__time_step_note``, (an unstable gust without station loads)
+        ``<case>__unstable_note``, from the case's own Dataset.
     """
     names = list(results)
     datasets = [results[name] for name in names]
@@ -781,7 +797,8 @@ def study_dataset(study: StudyFile, results: dict[str, xr.Dataset]) -> xr.Datase
             attrs[f"{case.name}{SEPARATOR}{key}"] = _attribute(value)
         own = results[case.name].attrs
         kept = (("case", "description"), ("control", "control"), ("method", "method"),
-                ("time_step_note", "time_step_note"))  # fmt: skip
+                ("time_step_note", "time_step_note"),
+                ("unstable_note", "unstable_note"))  # fmt: skip
         for key, target in kept:
             if key in own:
                 attrs[f"{case.name}{SEPARATOR}{target}"] = str(own[key])
