@@ -133,3 +133,18 @@ def test_no_lqr_gain_names_its_flight_point_as_bad_input(
         "flexloads: flight point cruise (7620 m, 250 m/s TAS, VC), mass case model: "
         "controller: no LQR gain with these weights (Riccati: no stabilizing solution)"
     )
+
+
+def test_the_turbulence_refusal_names_its_flight_point(tmp_path: Path, capsys, monkeypatch) -> None:
+    # Its own check (growing or undamped roots), reached here by passing the discrete one:
+    # the open loop with the e.a 1 m aft at 265 m/s, 3000 m.
+    monkeypatch.setattr(envelope_sweep, "unbounded_gust_problem", lambda *a, **k: None)
+    aft = '[[flight_point]]\nname = "fast"\naltitude = 3000.0\nvc = 265.0\n'
+    text = STUDY.format(points=aft).replace("[gusts]", "[controller]\nlqr = false\n[gusts]")
+    path = tmp_path / "two.toml"
+    path.write_text(text + '[turbulence]\n[[mass_case]]\nname = "aft"\nea_offset = 1.0\n')
+    assert main(["envelope", str(path), "--out", str(tmp_path / "out"), "-q"]) == 1
+    assert _one_line(capsys).startswith(
+        f"flexloads: {path}: flight point fast (3000 m, 265 m/s TAS, VC), mass case aft: "
+        "the loop has the root +12.59 ± 0i 1/s: no turbulence spectrum"
+    )

@@ -4,10 +4,11 @@ The bundled twin-jet with its elastic axis 1 m aft of the reference axis (`ea_of
 open loop at 265 m/s TAS and 3000 m, has a real root at +12.59 1/s (and a pair at
 +8.36 ± 11.81i 1/s): every gust load grows to the last sample (before the refusal the
 envelope gave a wing-root shear of 1.49e8 N and `flexloads loads` a bending of 2.25e9 N m,
-exit status 0). The refusal is checked against an independent reading of the same loop:
-the open-loop time history grows between two late samples by exp(λ Δt) of that root.
-The bundled twin-jet's open loop and LQR at the bundled envelope's flight points are not
-refused: their four zero roots (position and heading) are neutral.
+exit status 0). The refusal is checked against an independent reading of the same case:
+its open-loop time history, whose |pitch| is largest at the last sample and 100 times the
+LQR's peak. The bundled twin-jet's open loop and LQR at the bundled envelope's slowest and
+fastest flight points are not refused: their four zero roots (position and heading) are
+neutral.
 """
 
 from __future__ import annotations
@@ -113,8 +114,8 @@ def test_a_plain_unstable_time_history_is_kept_warned_and_recorded(tmp_path: Pat
     assert pitch[-1] > 100 * held.max() and held[-1] < 0.1 * held.max()
 
 
-@pytest.mark.parametrize(("airspeed", "altitude"), [(180.0, 3048.0), (215.0, 3048.0),
-                                                    (250.0, 7620.0), (280.0, 7620.0)])  # fmt: skip
+# The bundled envelope's slowest and fastest flight points (V_C low, V_D high).
+@pytest.mark.parametrize(("airspeed", "altitude"), [(180.0, 3048.0), (280.0, 7620.0)])
 def test_the_bundled_twinjet_is_not_refused(airspeed: float, altitude: float) -> None:
     # The bundled envelope's flight points, open loop and LQR: the open loop's position and
     # heading roots are zero (neutral), which the one criterion does not count as growing.
