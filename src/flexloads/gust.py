@@ -19,8 +19,11 @@ from flexloads.atmosphere import isa
 
 FT = 0.3048  # m
 GRADIENT_RANGE = (9.0, 107.0)  # m, CS-25.341(a)(1)
-# U_ref (EAS) against altitude, V_B to V_C: CS-25.341(a)(5)(i), metric.
-_U_REF_ALTITUDE = np.array([0.0, 4572.0, 18288.0])
+# U_ref (EAS) against altitude, V_B to V_C: CS-25.341(a)(5)(i), metric. The table ends at
+# 60 000 ft: the input layers (command line, study files) refuse a CS-25 gust above it.
+U_REF_ALTITUDE_RANGE = (0.0, 18288.0)  # m
+DESIGN_SPEEDS = ("VC", "VD")  # CS-25.341(a)(5): U_ref at V_C (and V_B), half of it at V_D
+_U_REF_ALTITUDE = np.array([U_REF_ALTITUDE_RANGE[0], 4572.0, U_REF_ALTITUDE_RANGE[1]])
 _U_REF = np.array([17.07, 13.41, 6.36])
 # U_σref (TAS) against altitude: CS-25.341(b)(3)(ii).
 _U_SIGMA_ALTITUDE = np.array([0.0, 7315.0])
@@ -44,6 +47,8 @@ def reference_gust_velocity(altitude: float, speed: Literal["VC", "VD"] = "VC") 
         U_ref (m/s EAS): 17.07 at sea level, 13.41 at 4572 m, 6.36 at 18 288 m, linear
         between.
     """
+    if speed not in DESIGN_SPEEDS:
+        raise ValueError(f"design speed must be 'VC' or 'VD', got {speed!r}")
     if not 0.0 <= altitude <= _U_REF_ALTITUDE[-1]:
         raise ValueError(f"altitude {altitude} m is outside 0 to 18288 m")
     value = float(np.interp(altitude, _U_REF_ALTITUDE, _U_REF))
@@ -298,7 +303,7 @@ def discrete_gust(
     altitude: float,
     gradient: float | None = None,
     duration: float = 4.0,
-    cs25: bool = False,
+    cs25: bool | Literal["VC", "VD"] = False,
     fg: float = 1.0,
     direction: Literal["vertical", "lateral"] = "vertical",
 ) -> tuple[OneMinusCosineGust, str]:
@@ -322,8 +327,10 @@ def discrete_gust(
         Gust gradient H, half the gust's length (m); needed with `cs25`.
     duration : float, optional
         Time to cross the gust (s) when no gradient is given.
-    cs25 : bool, optional
-        CS-25.341(a)'s U_ds = U_ref F_g (H/107)^(1/6) instead of `amplitude`.
+    cs25 : bool or {"VC", "VD"}, optional
+        CS-25.341(a)'s U_ds = U_ref F_g (H/107)^(1/6) instead of `amplitude`, U_ref at
+        the design speed named: True or "VC" the full value (V_B to V_C), "VD" half of it
+        (CS-25.341(a)(5)(ii), V_D). False: `amplitude`.
     fg : float, optional
         Flight-profile alleviation factor F_g, with `cs25`.
     direction : {"vertical", "lateral"}, optional
@@ -339,15 +346,21 @@ def discrete_gust(
     Raises
     ------
     ValueError
-        A CS-25 gust without a gradient or with one outside 9-107 m.
+        A CS-25 gust without a gradient, with one outside 9-107 m, above 18 288 m or at a
+        design speed other than "VC" or "VD".
     """
-    if cs25:
+    if cs25 is not False:
+        speed = "VC" if cs25 is True else cs25
+        if speed not in DESIGN_SPEEDS:
+            raise ValueError(f"cs25 must be True, False, 'VC' or 'VD', got {cs25!r}")
         if gradient is None:
             raise ValueError("a CS-25 gust needs its gradient H (9 to 107 m)")
-        eas = design_gust_velocity(reference_gust_velocity(altitude), fg, gradient)
+        eas = design_gust_velocity(reference_gust_velocity(altitude, speed), fg, gradient)
         tas = isa(altitude).true_airspeed(eas)
         gust = OneMinusCosineGust(tas, gradient, front=front, direction=direction)
-        return gust, f"CS-25 design gust, U_ds {eas:.3f} m/s EAS ({tas:.3f} TAS), H {gradient:g} m"
+        at = "" if speed == "VC" else " at V_D (U_ref halved)"
+        return gust, (f"CS-25 design gust{at}, U_ds {eas:.3f} m/s EAS ({tas:.3f} TAS), "
+                      f"H {gradient:g} m")  # fmt: skip
     if gradient is not None:
         gust = OneMinusCosineGust(amplitude, gradient, front=front, direction=direction)
     else:

@@ -109,7 +109,8 @@ def _check_loads(args: argparse.Namespace) -> None:
     # Before any model is loaded: the case's own checks (--dt, --fg, --out), then the form
     # of each --station; names and beams are checked against the model file next.
     if args.turbulence:
-        for given, option in ((args.cs25, "--cs25"), (args.gradient is not None, "--gradient")):
+        for given, option in ((args.cs25, "--cs25"), (args.gradient is not None, "--gradient"),
+                              (args.design_speed is not None, "--design-speed")):  # fmt: skip
             if given:
                 raise ModelError("command line", option, "is a gust's: not used with --turbulence")
         if args.intensity is not None and args.fg is not None:

@@ -47,7 +47,9 @@ from flexloads.dynamics.eom import FlightModel
 from flexloads.dynamics.linearize import LinearModel
 from flexloads.dynamics.trim import TrimResult
 from flexloads.gust import (
+    DESIGN_SPEEDS,
     GRADIENT_RANGE,
+    U_REF_ALTITUDE_RANGE,
 )
 from flexloads.loads.peaks import peak_loads
 from flexloads.model import ModelError
@@ -60,6 +62,7 @@ from flexloads.response import (
 from flexloads.results import write_netcdf
 from flexloads.stability.roots import unstable_roots
 from flexloads.study.run import Shared, model_key, run_case
+from flexloads.study.schema import at_least, at_most, duration_range
 
 CS25_LOW, CS25_HIGH = GRADIENT_RANGE  # m, CS-25.341(a)(1)
 N0_TAIL_LIMIT = 0.05  # share of ∫ω²Φ in the grid's top octave above which N₀ is flagged
@@ -132,7 +135,7 @@ def register(sub: Any) -> None:
 
 def add_gust_arguments(parser: argparse.ArgumentParser) -> None:
     """The gust's options: ``--amplitude``, ``--gradient`` or ``--duration``, ``--cs25``,
-    ``--lateral`` and ``--fg`` (read by `_gust_of`).
+    ``--design-speed``, ``--lateral`` and ``--fg`` (read by `gust_case`).
 
     Parameters
     ----------
@@ -147,10 +150,20 @@ def add_gust_arguments(parser: argparse.ArgumentParser) -> None:
                       help=f"gust gradient H (half its length), in {GUST_GRADIENT.text}; "
                       f"with --cs25 in [{CS25_LOW:g}, {CS25_HIGH:g}] m")  # fmt: skip
     size.add_argument("--duration", type=GUST_DURATION, default=4.0, metavar="T",
-                      help=f"time to cross the gust, in {GUST_DURATION.text} "
-                      "(default 4)")  # fmt: skip
+                      help=f"time to cross the gust, in {GUST_DURATION.text} (default 4); "
+                      "the gradient it makes at the airspeed, H = V*T/2, must lie in "
+                      f"--gradient's {GUST_GRADIENT.text}")  # fmt: skip
     parser.add_argument("--cs25", action="store_true",
-                        help="CS-25.341(a)'s design gust velocity U_ds for --gradient")  # fmt: skip
+                        help="CS-25.341(a)'s design gust velocity U_ds = U_ref F_g "
+                        "(H/107)^(1/6) for --gradient, at an --altitude up to "
+                        f"{U_REF_ALTITUDE_RANGE[1]:g} m (60 000 ft, where CS-25.341(a)(5)'s "
+                        "U_ref ends)")  # fmt: skip
+    parser.add_argument("--design-speed", choices=DESIGN_SPEEDS, default=None,
+                        help="with --cs25: the design speed whose U_ref is taken, VC (the "
+                        "default: V_B to V_C) or VD (half of it, CS-25.341(a)(5)(ii)); "
+                        "--airspeed is the speed flown either way. A V_D case of an "
+                        "envelope study (docs/envelope.md) is --cs25 --design-speed VD "
+                        "--airspeed V_D")  # fmt: skip
     parser.add_argument("--lateral", action="store_true", help="a lateral gust (on the fin)")
     parser.add_argument("--fg", type=FLIGHT_PROFILE_FACTOR, metavar="F_G",
                         help=f"flight-profile alleviation factor F_g with --cs25, in "
@@ -218,6 +231,26 @@ def _check_gust(args: argparse.Namespace) -> None:
                          f"{args.time:g} s")  # fmt: skip
     if args.fg is not None and not args.cs25:
         raise ModelError("command line", "--fg", "is only used with --cs25")
+    if args.design_speed is not None and not args.cs25:
+        raise ModelError("command line", "--design-speed", "is only used with --cs25")
+    top = U_REF_ALTITUDE_RANGE[1]
+    if args.cs25 and args.altitude > top:  # gust.reference_gust_velocity's table ends there
+        raise ModelError("command line", "--altitude", f"{args.altitude:g} m is above {top:g} m "
+                         "(60 000 ft), where CS-25.341(a)(5)'s U_ref ends: a --cs25 gust "
+                         f"needs an altitude in [0, {top:g}] m")  # fmt: skip
+    if args.cs25 and args.gradient is None:
+        raise ModelError("command line", "--cs25", f"needs --gradient H ({CS25_LOW:g} to "
+                         f"{CS25_HIGH:g} m)")  # fmt: skip
+    if args.gradient is None:  # a gust lasting --duration: H = V·T/2 in --gradient's range
+        H = 0.5 * args.airspeed * args.duration
+        if not GUST_GRADIENT.low <= H <= GUST_GRADIENT.high:
+            shortest, longest = duration_range(args.airspeed)
+            raise ModelError("command line", "--duration", f"{args.duration:g} s at "
+                             f"--airspeed {args.airspeed:g} m/s is a gradient H = V*T/2 = "
+                             f"{H:.4g} m, outside --gradient's {GUST_GRADIENT.text}; give a "
+                             f"duration in [{at_least(shortest):g}, {at_most(longest):g}] s "
+                             "at this "
+                             "airspeed, or --gradient")  # fmt: skip
     if args.out is not None:
         check_output_folder(args.out)
     if hasattr(args, "loads"):  # gust; loads checks its own
@@ -369,7 +402,9 @@ def gust_case(args: argparse.Namespace, stations: tuple | None) -> dict[str, Any
     """
     if args.cs25 and args.gradient is None:
         raise ModelError("command line", "--cs25", "needs --gradient H (9 to 107 m)")
-    gust: dict[str, Any] = {"cs25": args.cs25,
+    # --design-speed names the U_ref of a CS-25 gust: the study's cs25 = "VC" | "VD".
+    cs25 = (args.design_speed or True) if args.cs25 else False
+    gust: dict[str, Any] = {"cs25": cs25,
                             "direction": "lateral" if args.lateral else "vertical"}  # fmt: skip
     if not args.cs25:
         gust["amplitude"] = args.amplitude  # with --cs25, U_ds is CS-25's

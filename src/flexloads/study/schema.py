@@ -25,7 +25,7 @@ from flexloads.atmosphere import isa
 from flexloads.control.lqr import PAPER_Q_RIGID, PAPER_R
 from flexloads.dynamics.trim import DEFAULT_FREE, MACH_LIMIT, TrimCondition
 from flexloads.envelope.timestep import gust_step
-from flexloads.gust import GRADIENT_RANGE
+from flexloads.gust import DESIGN_SPEEDS, GRADIENT_RANGE, U_REF_ALTITUDE_RANGE
 from flexloads.loads.linear import RETAINED_DEFAULT
 from flexloads.loads.stations import MonitoringStation, resolve_stations
 from flexloads.model import ModelError, bundled_models, load_model
@@ -48,7 +48,10 @@ ALTITUDE = (0.0, 20000.0)  # m, the ISA model's range
 EA_OFFSET = (-5.0, 5.0)  # m
 GUST_AMPLITUDE = (-50.0, 50.0)  # m/s TAS
 GUST_GRADIENT = (5.0, 1000.0)  # m
-GUST_DURATION = (0.01, 60.0)  # s
+# s; 0.03 s: about the shortest that gives a gradient in GUST_GRADIENT's range at Mach 1
+# at sea level (2 · 5 m / 340.3 m/s = 0.0294 s); a duration whose V·T/2 leaves that range
+# at the case's airspeed is refused too (Study._gust_inputs)
+GUST_DURATION = (0.03, 60.0)
 FLIGHT_PROFILE_FACTOR = (0.0, 1.0)  # (0, 1]
 INTENSITY = (0.0, 50.0)  # (0, 50] m/s TAS
 SIMULATED_TIME = (0.0, 600.0)  # (0, 600] s
@@ -97,6 +100,47 @@ def at_most(limit: float, digits: int = 4) -> float:
     exponent = math.floor(math.log10(limit)) - digits + 1
     mantissa = math.floor(limit / 10.0**exponent * (1.0 + 1e-12))
     return float(f"{mantissa}e{exponent}")  # the decimal's nearest float, not a product's
+
+
+def at_least(limit: float, digits: int = 4) -> float:
+    """A lower limit rounded up to `digits` significant digits (the mirror of `at_most`).
+
+    Parameters
+    ----------
+    limit : float
+        The limit, positive.
+    digits : int, optional
+        Significant digits kept.
+
+    Returns
+    -------
+    float
+        The smallest number of `digits` significant digits not below `limit` (to 1e-12
+        of it: a limit already of that many digits is kept).
+    """
+    exponent = math.floor(math.log10(limit)) - digits + 1
+    mantissa = math.ceil(limit / 10.0**exponent * (1.0 - 1e-12))
+    return float(f"{mantissa}e{exponent}")
+
+
+def duration_range(airspeed: float) -> tuple[float, float]:
+    """The gust durations T that a gust's gradient allows at an airspeed.
+
+    A gust lasting T at V has H = V·T/2 (`flexloads.gust.OneMinusCosineGust.lasting`),
+    which must lie in `GUST_GRADIENT`; T itself lies in `GUST_DURATION`.
+
+    Parameters
+    ----------
+    airspeed : float
+        True airspeed V (m/s), positive.
+
+    Returns
+    -------
+    shortest, longest : float
+        max(2 H_min / V, T_min) and min(2 H_max / V, T_max) (s).
+    """
+    (h_low, h_high), (t_low, t_high) = GUST_GRADIENT, GUST_DURATION
+    return max(2.0 * h_low / airspeed, t_low), min(2.0 * h_high / airspeed, t_high)
 
 
 def bounded(bounds: tuple[float, float], default: Any, low_open: bool = False) -> Any:
@@ -160,16 +204,27 @@ class Gust(Table):
     amplitude: float = bounded(GUST_AMPLITUDE, 5.0)
     gradient: float | None = bounded(GUST_GRADIENT, None)
     duration: float | None = bounded(GUST_DURATION, None)
-    cs25: bool = Field(False, strict=True)
+    # true or "VC": CS-25.341(a)'s U_ds with U_ref at V_C (V_B to V_C); "VD": at V_D, U_ref
+    # halved (CS-25.341(a)(5)(ii)), as the envelope study's V_D cases (docs/envelope.md).
+    cs25: bool | Literal["VC", "VD"] = False
     fg: float | None = bounded(FLIGHT_PROFILE_FACTOR, None, low_open=True)
     direction: Literal["vertical", "lateral"] = "vertical"
+
+    @field_validator("cs25", mode="before")
+    @classmethod
+    def _cs25_kind(cls, value: object) -> object:
+        # One message, not pydantic's one per member of the union.
+        if isinstance(value, bool) or (isinstance(value, str) and value in DESIGN_SPEEDS):
+            return value
+        raise ValueError(f"{value!r}: give true, false or a design speed, "
+                         f"{' or '.join(repr(v) for v in DESIGN_SPEEDS)}")  # fmt: skip
 
     @model_validator(mode="after")
     def _consistent(self) -> Gust:
         given = self.model_fields_set
         if self.gradient is not None and self.duration is not None:
             raise ValueError("gradient and duration: give one of them, not both")
-        if self.cs25:
+        if self.cs25 is not False:
             low, high = GRADIENT_RANGE
             if self.gradient is None:
                 raise ValueError(f"cs25: needs gradient H ({low:g} to {high:g} m)")
@@ -459,6 +514,44 @@ class Study(Table):
     model: str = Field(strict=True, min_length=1)
     flight: Flight = Flight()
     case: tuple[Case, ...] = Field(min_length=1)
+
+    @model_validator(mode="after")
+    def _gust_inputs(self) -> Study:
+        # What a gust table cannot check alone, as it needs the flight condition: a
+        # duration's gradient V·T/2 within the gradient's own range (0.01 s at 250 m/s
+        # would fly H = 1.25 m), and a CS-25 gust at an altitude of CS-25.341(a)(5)'s U_ref
+        # table (flexloads.gust.reference_gust_velocity raises above it).
+        for case in self.case:
+            if case.kind != "gust":
+                continue
+            airspeed = self.flight.airspeed if case.airspeed is None else case.airspeed
+            if case.gust.gradient is None:
+                H = case.gust_gradient(airspeed)
+                low, high = GUST_GRADIENT
+                if not low <= H <= high:
+                    T = case.gust.duration
+                    given = "duration" if T is not None else (
+                        f"duration (default {DEFAULT_GUST_DURATION:g} s)")  # fmt: skip
+                    T = DEFAULT_GUST_DURATION if T is None else T
+                    shortest, longest = duration_range(airspeed)
+                    raise ValueError(
+                        f"case[{case.name}].gust.{given}: {T:g} s at {airspeed:g} m/s is a "
+                        f"gradient H = V·T/2 = {H:.4g} m, outside the gradient's range "
+                        f"[{low:g}, {high:g}] m; give a duration in [{at_least(shortest):g}, "
+                        f"{at_most(longest):g}] s at this airspeed, or the gradient"
+                    )
+            if case.gust.cs25 is not False:
+                top = U_REF_ALTITUDE_RANGE[1]
+                altitude = self.flight.altitude if case.altitude is None else case.altitude
+                if altitude > top:
+                    field = "flight.altitude" if case.altitude is None else (
+                        f"case[{case.name}].altitude")  # fmt: skip
+                    raise ValueError(
+                        f"{field}: {altitude:g} m is above {top:g} m (60 000 ft), where "
+                        f"CS-25.341(a)(5)'s U_ref ends: case {case.name}'s CS-25 gust "
+                        f"needs an altitude in [0, {top:g}] m"
+                    )
+        return self
 
     @model_validator(mode="after")
     def _gust_steps(self) -> Study:
