@@ -1,12 +1,14 @@
-"""A gust case's dt coarser than the engine's step: run as given, warned, and kept in the file.
+"""A gust case's dt coarser than the engine's step: run as given, checked, warned if off.
 
 A dt given is refused below 10 steps across the gust's passage 2H/V; between that and the
-engine's step for the gust (`flexloads.envelope.timestep.gust_step`) it runs as given, with
-a WARNING on `flexloads.study.run`'s logger and the same line as the case's
-``time_step_note`` attribute (``<case>__time_step_note`` in a study's results file). The
-warning is checked against a second run at the engine's step: the coarse step's peak is
-measurably off, so the line is not noise. A step at or below the engine's, or the default,
-says nothing.
+engine's step for the gust (`flexloads.envelope.timestep.gust_step`) it runs as given and is
+checked as the engine checks its own steps (`flexloads.envelope.engine.peak_step_error`:
+the peak loads against dt / 2). The line (``time_step_note``, ``<case>__time_step_note`` in
+a study's results file) carries the estimate; beyond the engine's tolerance it is also a
+WARNING on `flexloads.study.run`'s logger. The warning is checked against a second run at
+the engine's step: the coarse step's peak is measurably off, so the line is not noise; a
+coarse step the check finds within tolerance is quiet, and a second run agrees. A step at
+or below the engine's, or the default, says nothing.
 """
 
 from __future__ import annotations
@@ -68,7 +70,8 @@ def test_a_coarse_dt_is_warned_recorded_and_its_peak_is_off(
     # The case, the dt, its steps across 2H/V (0.072 / 0.005 = 14.4), the engine's step.
     assert line.startswith("case coarse: dt = 0.005 s puts 14.4 steps across the 9 m gust "
                            "(2H/V = 0.072 s at 250 m/s)"), line  # fmt: skip
-    assert "the engine's step for it, 0.5256 ms (137 steps)" in line, line
+    assert "the engine's step for it, 0.5256 ms (137 steps); its peak loads checked" in line
+    assert "more than the engine's 1e-03" in line, line
     # The advice rounded down (0.52556 ms): rounded to nearest, 0.5256 ms would warn again.
     assert line.endswith("leave dt out or give at most 0.0005255 s"), line
     note = line.removeprefix("case coarse: ")
@@ -142,3 +145,31 @@ def test_the_gust_command_prints_the_warning_exits_0_and_writes_the_note(
     assert main([*argv, "--out", str(tmp_path / "default")]) == 0
     assert capsys.readouterr().err == ""
     assert "time_step_note" not in open_results(tmp_path / "default" / "gust_response.nc").attrs
+
+
+def test_a_coarse_dt_the_check_finds_within_tolerance_is_recorded_not_warned(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    # 5 ms on a 30 m gust: 48 steps across 2H/V against the engine's 136 at 1.768 ms. The
+    # check estimates the peaks within the engine's 1e-3 (4.6e-4 measured): no warning, the
+    # estimate kept; a run at the engine's step moves the peak by less than the tolerance.
+    text = CASE.format(name="c30", dt="dt = 0.005").replace("gradient = 9.0", "gradient = 30.0")
+    study = parse_study('name = "s"\nmodel = "twinjet"\n' + text.replace("time = 0.3",
+                                                                        "time = 1.0"),
+                        "s.toml", tmp_path)  # fmt: skip
+    (case,) = study.cases
+    shared = Shared()
+    with caplog.at_level(logging.WARNING, logger=study_run.__name__):
+        coarse = run_case(case, study, shared)
+    assert _warnings(caplog) == []
+    note = coarse.attrs["time_step_note"]
+    assert "48 steps across the 30 m gust" in note and "checked against dt/2" in note, note
+    estimate = float(note.split("within ")[1].split(" ")[0])
+    assert 0.0 < estimate <= StepRule().tolerance
+    fine = run_case(case.model_copy(update={"dt": gust_step(30.0, V)}), study, shared)
+
+    def peak(one) -> float:
+        bending = one.load_incremental.sel(station="right_wing@root", load="bending")
+        return float(abs(bending).max())
+
+    assert abs(peak(coarse) / peak(fine) - 1.0) < StepRule().tolerance

@@ -540,6 +540,60 @@ def run_gust_sweep(
                        work=work)  # fmt: skip
 
 
+def peak_step_error(
+    model: FlightModel,
+    trim: TrimResult,
+    linear: LinearModel,
+    gust: OneMinusCosineGust,
+    dt: float,
+    end: float,
+    gain: NDArray[np.float64] | None = None,
+    load_outputs: StationLoadOutputs | None = None,
+) -> float:
+    """The estimated error of one gust case's peak loads at the step dt, against dt / 2.
+
+    The check `run_gust_sweep` makes of each batch's step, for a step given by the user:
+    the case on the grid 0, dt, … covering `end` and on the grid of dt / 2, its peak
+    increments compared, 4/3 of the change (second order: e(dt) ≈ 4/3 [y(dt) − y(dt/2)]),
+    each row against the larger of its peak and 1 % of the largest (rows of rounding noise
+    are not measured). Rows: the station loads where given, else every response output.
+
+    Parameters
+    ----------
+    model : FlightModel
+        The flight model.
+    trim : TrimResult
+        The trimmed state.
+    linear : LinearModel
+        Its linearization.
+    gust : OneMinusCosineGust
+        The case's gust.
+    dt : float
+        The step (s).
+    end : float
+        The span (s).
+    gain : ndarray, shape (4, 12 + 2n), optional
+        LQR gain; default open loop.
+    load_outputs : StationLoadOutputs, optional
+        Station load rows (the rows measured); default none (every response output).
+
+    Returns
+    -------
+    float
+        The largest estimated relative error of a peak (dimensionless).
+    """
+    extra = () if load_outputs is None else load_outputs.outputs
+    outputs = response_outputs(model, linear, gain, extra=extra)
+    times = dt * np.arange(math.ceil(end / dt - 1e-9) + 1, dtype=np.float64)
+    coarse = run_gust_batch(model, trim, linear, [gust], times, gain=gain, outputs=outputs,
+                            correlated=())  # fmt: skip
+    rows = [j for j, name in enumerate(outputs.names) if name.startswith("load/")]
+    error, _ = _step_error(model, trim, linear, [gust], dt, end, gain, outputs,
+                           rows or list(range(len(outputs.names))),
+                           (coarse.maximum, coarse.minimum))  # fmt: skip
+    return error
+
+
 def _ends(gusts: Sequence[OneMinusCosineGust], members: NDArray[np.int_]) -> list[int]:
     # The batch's shortest and longest gust (one case where they are the same).
     gradients = [float(gusts[int(i)].gradient) for i in members]

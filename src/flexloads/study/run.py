@@ -28,7 +28,9 @@ from flexloads.control.lqr import LQRError, lqr_gain, lqr_weights
 from flexloads.dynamics.eom import FlightModel, build_flight_model, gust_points
 from flexloads.dynamics.linearize import LinearModel, linearize
 from flexloads.dynamics.trim import TrimError, TrimResult, trim
+from flexloads.envelope.engine import peak_step_error
 from flexloads.envelope.sweep import unbounded_gust_problem
+from flexloads.envelope.timestep import StepRule, gust_step
 from flexloads.gust import (
     OneMinusCosineGust,
     continuous_turbulence_intensity,
@@ -50,7 +52,7 @@ from flexloads.stability.free_aircraft import free_aircraft_sweep
 from flexloads.stability.pk import pk_sweep, strip_aerodynamics
 from flexloads.stability.roots import flutter_g, root_scale, undamped_roots, unstable_roots
 from flexloads.structure import StructureError, build_structure
-from flexloads.study.schema import Case, StudyFile, study_from_document
+from flexloads.study.schema import Case, StudyFile, at_most, study_from_document
 from flexloads.study.shapes import asf_dataset, trim_shape_dataset
 
 Progress = Callable[[int, int, str, str], None]
@@ -252,9 +254,6 @@ def run_case(
         gust, description = gust_of(case, model, airspeed, altitude)
         dt = case.gust_time_step(airspeed)
         note = case.time_step_note(airspeed)
-        if note is not None:  # the user's step, run as given: said, and kept in the file
-            logger.warning("case %s: %s", case.name, note)
-            attrs["time_step_note"] = note
         closed = linear.A if gain is None else linear.A - linear.B @ gain
         unbounded = unbounded_gust_problem(closed, gain is None)
         if unbounded is not None and monitors:  # loads that grow to the last sample: refused
@@ -266,6 +265,20 @@ def run_case(
         # Whole steps covering the span (never short of it); 1e-9 absorbs round-off.
         steps = math.ceil(case.time / dt - 1e-9)
         times = np.asarray(dt * np.arange(steps + 1), dtype=np.float64)
+        if note is not None and unbounded is None:
+            # The user's step, coarser than the engine's, run as given and checked as the
+            # engine checks its own: against dt / 2 on the linear model (milliseconds).
+            rule = StepRule()
+            error = peak_step_error(model, result, linear, gust, dt, float(times[-1]), gain,
+                                    monitored)  # fmt: skip
+            rows = "loads" if monitored else "outputs"
+            note += f"; its peak {rows} checked against dt/2: within {error:.1e} of each peak"
+            if error > rule.tolerance:  # beyond the engine's own tolerance: said
+                engine = gust_step(case.gust_gradient(airspeed), airspeed, rule=rule)
+                note += (f", more than the engine's {rule.tolerance:.0e}: leave dt out or give "
+                         f"at most {at_most(engine):g} s")  # fmt: skip
+                logger.warning("case %s: %s", case.name, note)
+            attrs["time_step_note"] = note  # kept in the file either way
         dataset = fly_gust(model, result, linear, gust, times, method=case.method, gain=gain,
                            attrs=attrs | {"case": description},
                            load_outputs=monitors or None)  # fmt: skip

@@ -409,9 +409,9 @@ class Case(Table):
         (`Study._gust_steps`); between that and the engine's step for the gust
         (`flexloads.envelope.timestep.gust_step`, at least 120 steps across 2H/V and at
         most 5 ms) the peaks can fall between samples and the held gust and modes are
-        coarser: the peak loads may be off, by how much is not known at run time
-        (docs/studies.md, "Time step", gives measured examples). The default step never
-        is coarser.
+        coarser: the peak loads may be off. `flexloads.study.run.run_case` measures by how
+        much (`flexloads.envelope.engine.peak_step_error`) and warns where it exceeds the
+        engine's tolerance. The default step never is coarser.
 
         Parameters
         ----------
@@ -437,9 +437,7 @@ class Case(Table):
         return (
             f"dt = {dt:g} s puts {passage / dt:.3g} steps across the {H:g} m gust (2H/V = "
             f"{passage:.4g} s at {airspeed:g} m/s), coarser than the engine's step for it, "
-            f"{1e3 * engine:.4g} ms ({passage / engine:.3g} steps): the peak loads are not "
-            "checked at this step and may be off (low where a peak falls between samples); "
-            f"leave dt out or give at most {at_most(engine):g} s"
+            f"{1e3 * engine:.4g} ms ({passage / engine:.3g} steps)"
         )
 
     def trim_condition(self, airspeed: float, altitude: float) -> TrimCondition:
