@@ -187,3 +187,23 @@ def test_other_commands_out_files_are_cf_complete(argv, written, tmp_path, monke
     data = open_results(Path(written))
     assert cf_problems(data) == []
     assert data.attrs["history"].endswith("flexloads " + " ".join([*argv, "--quiet"]))
+
+
+def test_a_units_coordinate_over_several_dimensions_is_read_entry_by_entry():
+    # A variable whose unit differs by pair and by axis names a 2-D units coordinate over
+    # its own dimensions: complete when every entry is a unit, not when one is not, nor
+    # when the coordinate runs along a dimension the variable does not have.
+    values = np.ones((3, 2, 2))
+    units = np.array([["N s", "N s"], ["N s/m", "N s"]])
+    good = xr.Dataset(
+        {"scale": (("case", "pair", "axis"), values,
+                   {"long_name": "scale", "units": "by pair and axis",
+                    "units_coordinate": "scale_units"})},
+        coords={"scale_units": (("pair", "axis"), units, {"long_name": "units"})},
+    )  # fmt: skip
+    assert not [p for p in cf_problems(good) if p.startswith("scale:")]
+    bad = good.assign_coords(scale_units=(("pair", "axis"), [["N s", "furlong"], ["N", "N"]],
+                                          {"long_name": "units"}))  # fmt: skip
+    assert [p for p in cf_problems(bad) if p.startswith("scale:")]
+    elsewhere = good.assign_coords(scale_units=(("other", "axis"), units, {"long_name": "u"}))
+    assert [p for p in cf_problems(elsewhere) if p.startswith("scale:")]

@@ -5,21 +5,17 @@ through `flexloads envelope`; `flexloads.results.cf_problems` on the file writte
 are written ``m/s`` as in every other flexloads file (`is_unit` reads what pint and UDUNITS
 both read; UDUNITS' ``m s-1`` is not pint's), the loads that are N or N m by pair name
 their units coordinate (``hull_x_units``, ``hull_y_units``).
-
-Left: ``case_support_scale`` (case, station, pair, axis) has a unit per pair *and* axis
-(N s/m or N s), so its units coordinate ``support_scale_units`` is two-dimensional; the
-test checks it is one `is_unit` reads entry by entry over the variable's own dimensions,
-while `cf_problems` still reads only one-dimensional units coordinates.
+``case_support_scale`` (case, station, pair, axis) has a unit per pair *and* axis (N s/m
+or N s): its units coordinate ``support_scale_units`` is two-dimensional, over dimensions
+of the variable, every entry a unit — what `cf_problems` reads.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
 from flexloads.cli import main
-from flexloads.results import cf_problems, is_unit, open_results
+from flexloads.results import cf_problems, open_results
 
 STUDY = """
 name = "cf"
@@ -37,29 +33,15 @@ vc = 250.0
 """
 
 
-def _multi_dimensional_units(data, line: str) -> bool:
-    # A units coordinate over several of the variable's dimensions, every entry a unit.
-    name = line.split(":", 1)[0]
-    coordinate = str(data[name].attrs.get("units_coordinate", ""))
-    if coordinate not in data.coords or data[coordinate].ndim < 2:
-        return False
-    units = data[coordinate]
-    return set(units.dims) <= set(data[name].dims) and all(
-        is_unit(str(u)) for u in np.ravel(units.values)
-    )
-
-
-def test_an_envelope_file_has_no_cf_problems_but_the_scales_2d_units(tmp_path: Path) -> None:
+def test_an_envelope_file_has_no_cf_problems(tmp_path: Path) -> None:
     study = tmp_path / "cf.toml"
     study.write_text(STUDY, encoding="utf-8")
     assert main(["envelope", str(study), "--out", str(tmp_path), "-q"]) == 0
     data = open_results(tmp_path / "cf.nc")
     assert data.attrs["Conventions"] == "CF-1.8"
     assert data.sizes["case"] == 4 and data.sizes["history"] == 1
-    problems = cf_problems(data)
-    left = [p for p in problems if not _multi_dimensional_units(data, p)]
-    assert left == [], left
-    assert [p.split(":")[0] for p in problems] == ["case_support_scale"]
+    assert cf_problems(data) == []
+    assert data["case_support_scale"].attrs["units_coordinate"] == "support_scale_units"
     for name in ("case_u_ref", "case_u_ds", "case_amplitude", "case_u_sigma", "case_airspeed"):
         assert data[name].attrs["units"] == "m/s", name
     # The scale's units follow its loads: N/(m/s) = N s/m for shear, N m/(m/s) = N s.

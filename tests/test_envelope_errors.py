@@ -20,7 +20,8 @@ from flexloads.control.lqr import LQRError
 from flexloads.dynamics.trim import TrimError
 from flexloads.envelope import engine
 from flexloads.envelope import sweep as envelope_sweep
-from flexloads.envelope.sweep import StepNotConvergedError, run_flight_point
+from flexloads.envelope.engine import StepNotConvergedError
+from flexloads.envelope.sweep import run_flight_point
 from flexloads.envelope.timestep import StepRule
 from flexloads.response import UnstableCaseError
 from flexloads.study.envelope_study import envelope_tasks, parse_envelope_study
@@ -92,7 +93,10 @@ def test_the_errors_survive_pickling_with_their_type(tmp_path: Path, monkeypatch
         run_flight_point(task)
     back = pickle.loads(pickle.dumps(step.value))
     assert type(back) is StepNotConvergedError and str(back) == str(step.value)
-    assert isinstance(back, UnstableCaseError)  # the command line's exit status 1
+    # The command line's one line and exit status 1 (good input, no answer there).
+    study_file = tmp_path / "two.toml"
+    study_file.write_text(STUDY.format(points=CRUISE), encoding="utf-8")
+    assert main(["envelope", str(study_file), "--out", str(tmp_path / "out"), "-q"]) == 1
 
 
 def test_other_engine_errors_pass_unchanged(monkeypatch, tmp_path: Path) -> None:

@@ -15,9 +15,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from flexloads import plots
 from flexloads.cli import main
-from flexloads.envelope.hull import rounding_noise, without_noise_hulls
+from flexloads.envelope.hull import ENVELOPE_NOISE, rounding_noise, without_noise_hulls
 from flexloads.results import open_results
 
 STUDY = """
@@ -80,7 +79,7 @@ def test_noise_hulls_have_no_vertices_and_are_flagged_in_the_file(written) -> No
         cases = envelope["hull_case"].values[s, p, : size[s, p]]
         assert all(str(c).startswith("model_cruise_VC_H") for c in cases)
     # once is enough: applying it again changes nothing
-    xr.testing.assert_identical(without_noise_hulls(envelope, plots.ENVELOPE_NOISE), envelope)
+    xr.testing.assert_identical(without_noise_hulls(envelope, ENVELOPE_NOISE), envelope)
 
 
 def test_the_report_draws_no_noise_hull_and_says_so(written) -> None:

@@ -173,3 +173,26 @@ def test_a_coarse_dt_the_check_finds_within_tolerance_is_recorded_not_warned(
         return float(abs(bending).max())
 
     assert abs(peak(coarse) / peak(fine) - 1.0) < StepRule().tolerance
+
+
+def test_a_default_step_that_fails_the_check_is_warned_with_half_of_it(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # The engine's first step can be too coarse for a model whose modes need finer (the
+    # refined model's 60 and 107 m rows, docs/envelope.md): the check then fails for a case
+    # with dt left out. Forced here (the check's estimate replaced): the line says so,
+    # advises half the step, warns, and is kept; at 1e-4 nothing is said.
+    study = _study(tmp_path, ("default", None))
+    (case,) = study.cases
+    for estimate, warned in ((5e-3, True), (1e-4, False)):
+        monkeypatch.setattr(study_run, "peak_step_error", lambda *a, e=estimate: e)
+        caplog.clear()
+        with caplog.at_level(logging.WARNING, logger=study_run.__name__):
+            data = run_case(case, study, Shared())
+        if not warned:
+            assert _warnings(caplog) == [] and "time_step_note" not in data.attrs
+            continue
+        (line,) = _warnings(caplog)
+        assert f"dt = {ENGINE:g} s (at or below the engine's first step for the 9 m gust)" in line
+        assert line.endswith("give dt at most 0.0002627 s"), line  # 0.26278 ms rounded down
+        assert data.attrs["time_step_note"] == line.removeprefix("case default: ")

@@ -19,6 +19,7 @@ import xarray as xr
 from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d import Axes3D  # type: ignore[import-untyped]  # noqa: F401  ("3d" projection)
 
+from flexloads.envelope.hull import ENVELOPE_NOISE
 from flexloads.loads.peaks import peak_loads
 from flexloads.study.run import case_view, settings
 
@@ -897,7 +898,6 @@ def asf_convergence_figure(
 
 
 # The envelope file's correlated-load pairs (docs/envelope.md, "The envelope file").
-ENVELOPE_NOISE = 1e-9  # of the largest envelope load of the same unit: rounding noise
 
 
 def hull_vertices(envelope: xr.Dataset, station: int, pair: int) -> tuple[

@@ -354,8 +354,9 @@ def cf_problems(dataset: xr.Dataset) -> list[str]:
     """What a Dataset lacks for CF style: one line per missing or unreadable attribute.
 
     Every variable and coordinate needs a ``long_name``; every numeric one a ``units``
-    that `is_unit` reads, or a ``units_coordinate`` naming a coordinate along one of its
-    dimensions whose every value `is_unit` reads (a load in N or N m by load). Text
+    that `is_unit` reads, or a ``units_coordinate`` naming a coordinate along some of its
+    dimensions whose every value `is_unit` reads (a load in N or N m by load; a scale by
+    pair and axis). Text
     variables (names, labels) need no units. The dataset needs ``Conventions`` (CF-...),
     ``history`` and ``flexloads_version``.
 
@@ -390,10 +391,13 @@ def _variable_problems(dataset: xr.Dataset) -> list[str]:
         if "units" not in attrs:
             problems.append(f"{name}: no units")
         elif not is_unit(str(attrs["units"])):
+            # A units coordinate over some of the variable's dimensions (one, or several:
+            # a unit per pair and axis), every entry a unit.
             coordinate = str(attrs.get("units_coordinate", ""))
-            ok = (coordinate in dataset.coords and dataset[coordinate].ndim == 1
-                  and dataset[coordinate].dims[0] in variable.dims
-                  and all(is_unit(str(u)) for u in dataset[coordinate].values))  # fmt: skip
+            named = dataset[coordinate] if coordinate in dataset.coords else None
+            ok = (named is not None and named.ndim >= 1
+                  and set(named.dims) <= set(variable.dims)
+                  and all(is_unit(str(u)) for u in np.ravel(named.values)))  # fmt: skip
             if not ok:
                 problems.append(f"{name}: units {attrs['units']!r} not a unit string")
     return problems

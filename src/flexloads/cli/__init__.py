@@ -27,6 +27,7 @@ from flexloads.cli import flight_commands, loads_commands, response_commands, st
 from flexloads.cli.common import DEFAULT_MODEL, EXIT_BAD_INPUT, CommandParser, check_options
 from flexloads.cli.progress import Display, level_of
 from flexloads.dynamics.trim import TrimError
+from flexloads.envelope.engine import StepNotConvergedError
 from flexloads.model import ModelError
 from flexloads.response import UnstableCaseError
 from flexloads.results import command_line
@@ -133,7 +134,7 @@ def _main(argv: Sequence[str] | None) -> int:
     except ModelError as exc:
         print(f"flexloads: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except (TrimError, UnstableCaseError) as exc:  # good input, but no answer there
+    except (TrimError, UnstableCaseError, StepNotConvergedError) as exc:  # no answer there
         print(f"flexloads: {args.model}: {exc}", file=sys.stderr)
         return 1
     except BrokenPipeError:  # the reader (head, less) closed the pipe: not an error

@@ -21,10 +21,10 @@ from typing import Any
 
 import xarray as xr
 
-from flexloads import __version__, plots
+from flexloads import __version__
 from flexloads.cli.common import Bounded, check_output_file, check_output_folder
 from flexloads.envelope.execution import Progress, format_progress, run_tasks
-from flexloads.envelope.hull import rounding_noise, without_noise_hulls
+from flexloads.envelope.hull import ENVELOPE_NOISE, rounding_noise
 from flexloads.envelope.sweep import envelope_dataset, merge_envelopes, run_flight_point
 from flexloads.model import ModelError
 from flexloads.report.envelope import write_envelope_report
@@ -123,8 +123,6 @@ def _run(args: argparse.Namespace) -> int:
                          scheduler=args.scheduler, workers=args.workers,
                          progress=progress)  # fmt: skip
     envelope = envelope_dataset(merge_envelopes(partials), _attributes(study, args))
-    # A hull with a load of rounding noise on an axis is no result: no vertices, flagged.
-    envelope = without_noise_hulls(envelope, plots.ENVELOPE_NOISE)
     written = write_netcdf(envelope, out / f"{study.name}.nc")
     _print_table(envelope)
     print(f"{envelope.attrs['n_cases']} cases; envelope written to {written}")
@@ -200,12 +198,12 @@ def _attributes(study: EnvelopeStudyFile, args: argparse.Namespace) -> dict[str,
 
 def _print_table(envelope: xr.Dataset) -> None:
     # Per station and load: the envelope's max and min of the total load and their cases.
-    # A load that stays within plots.ENVELOPE_NOISE of the largest load of its unit (a
+    # A load that stays within ENVELOPE_NOISE of the largest load of its unit (a
     # fin's in a vertical gust of a symmetric aircraft, ~1e-7 N m) is rounding noise: no
     # extreme, no case (the report's test, flexloads.envelope.hull.rounding_noise).
     values = envelope["envelope_load"].values
     units = envelope["load_units"].values.astype(str)
-    noise = rounding_noise(values, units, plots.ENVELOPE_NOISE)
+    noise = rounding_noise(values, units, ENVELOPE_NOISE)
     rows = []
     for k, station in enumerate(envelope["station"].values):
         for load in TABLE_LOADS:

@@ -47,6 +47,18 @@ from flexloads.gust import OneMinusCosineGust
 from flexloads.outputs import OutputMatrix, StationLoadOutputs, response_outputs
 from flexloads.simulate import discretize
 
+
+class StepNotConvergedError(ValueError):
+    """A batch's time step whose peak loads do not settle as it is halved (no answer there).
+
+    `run_gust_sweep` halves a batch's step until its peak loads agree with half of it, at
+    most `StepRule.refinements` times, and otherwise refuses with this error; the envelope
+    sweep adds the flight point and mass case to its message. The command line takes it,
+    as a trim that did not converge, for good input without an answer (one line, exit
+    status 1).
+    """
+
+
 # Elements of the largest temporary array of a block (rows × steps × chunk), an upper
 # bound: blocks are at most `recursion.MAX_STEPS` steps; also the most elements of a
 # chunk's blocks of outputs kept while they hold a running extreme (at least one block).
@@ -450,8 +462,10 @@ def run_gust_sweep(
     Raises
     ------
     ValueError
-        As `run_gust_batch`, for a gust of non-positive gradient, or where the peak loads
-        have not converged after `rule.refinements` halvings of the step.
+        As `run_gust_batch`, for a gust of non-positive gradient.
+    StepNotConvergedError
+        Where the peak loads have not converged after `rule.refinements` halvings of the
+        step (a ValueError).
     """
     if len(gusts) == 0:
         raise ValueError("run_gust_sweep needs at least one gust")
@@ -517,8 +531,9 @@ def run_gust_sweep(
             dt /= 2.0
         else:
             gradients = ", ".join(f"{g.gradient:g}" for g in probe)
-            raise ValueError(f"gust step not converged: the peak loads of gradients {gradients}"
-                             f" m still change by {error:.1e} at {2e3 * dt:.4g} ms")  # fmt: skip
+            raise StepNotConvergedError(f"gust step not converged: the peak loads of gradients "
+                                        f"{gradients} m still change by {error:.1e} at "
+                                        f"{2e3 * dt:.4g} ms")  # fmt: skip
         accepted[members], step_error[members] = dt, error
         maximum[members], minimum[members] = result.maximum, result.minimum
         time_of_max[members], time_of_min[members] = result.time_of_max, result.time_of_min

@@ -23,6 +23,11 @@ import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import ConvexHull, QhullError
 
+# A load whose envelope stays within this fraction of the largest envelope load of its unit
+# at any station (a fin's in a vertical gust of a symmetric aircraft, ~1e-7 N m against
+# 3e5 N m) is rounding noise (`rounding_noise`).
+ENVELOPE_NOISE = 1e-9
+
 
 @dataclass(frozen=True)
 class Hull:
@@ -128,7 +133,7 @@ def rounding_noise(envelope_load: ArrayLike, load_units: ArrayLike,
         The unit of each load (``"N"``, ``"N m"``).
     fraction : float
         The noise level, a fraction of the largest load of the unit
-        (`flexloads.plots.ENVELOPE_NOISE`).
+        (`ENVELOPE_NOISE`).
 
     Returns
     -------
@@ -195,7 +200,7 @@ def without_noise_hulls(envelope: xr.Dataset, fraction: float) -> xr.Dataset:
     envelope : xarray.Dataset
         An envelope file (`flexloads.envelope.sweep.envelope_dataset`).
     fraction : float
-        The noise level of `rounding_noise` (`flexloads.plots.ENVELOPE_NOISE`).
+        The noise level of `rounding_noise` (`ENVELOPE_NOISE`).
 
     Returns
     -------

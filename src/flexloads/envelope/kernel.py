@@ -233,8 +233,9 @@ def advance_chunk(
         Φ^T, the step's state transition transposed (states are rows: x^T Φ^T).
     C_T : ndarray, shape (n, m)
         C^T, the output rows of the states transposed.
-    power_T : ndarray, shape (steps + 1, n, n)
-        (Φ^j)^T for j = 0 … steps: a lifted block's state carried over its b samples.
+    power_T : ndarray, shape (2, n, n)
+        (Φ^steps)^T and (Φ^last)^T, last = the samples of the span's last block: a lifted
+        block's state carried over its b samples.
     lifted_rows : ndarray, shape (steps, n, m)
         (C Φ^j)^T for j = 0 … steps − 1: the free response's outputs over a block.
     Gamma_T, F_T : ndarray, shapes (k, n) and (k, m)
@@ -343,7 +344,7 @@ def advance_chunk(
             # The free response: y_{k+j} = C Φ^j x_k, x_{k+b} = Φ^b x_k.
             for j in range(b):
                 np.dot(x_T, lifted_rows[j], y[j])
-            np.dot(x_T, power_T[b], carried)
+            np.dot(x_T, power_T[0 if b == steps else 1], carried)
             x_T, carried = carried, x_T
             lifted += b
             lifted_blocks += 1

@@ -82,8 +82,9 @@ class Work:
     skipped : int
         Case-steps before the gusts arrive: exactly zero, not computed.
     flops : float
-        Floating-point operations of the state and output products executed: 2 (n² + m n)
-        per recursed case-step, 2 m n per lifted one and 2 n² per lifted block and case.
+        Floating-point operations of the matrix products executed: 2 (n² + m n) per
+        recursed case-step, 2 m n per lifted one and 2 n² per lifted block and case, and
+        the lifting's own, 2 m n² per step of a block and 2 n³ per product of Φ's powers.
     """
 
     recursed: int = 0
@@ -195,13 +196,17 @@ def advance(
     high = Extremes(np.full((c, m), -np.inf), np.zeros((c, m), dtype=np.int64), at_max)
     low = Extremes(np.full((c, m), np.inf), np.zeros((c, m), dtype=np.int64), at_min)
     steps = max(1, min(max_steps, n_samples))
-    # (Φ^j)^T for j = 0 … steps and (C Φ^j)^T for j < steps: the lifted free response.
-    powers = np.empty((steps + 1, n, n))
-    powers[0] = np.eye(n)
-    for j in range(steps):
-        powers[j + 1] = system.Phi @ powers[j]
-    power_T = np.ascontiguousarray(powers.transpose(0, 2, 1))
-    lifted_rows = np.ascontiguousarray((system.C @ powers[:steps]).transpose(0, 2, 1))
+    # The lifted free response: (C Φ^j)^T for j < steps, each row block from the one before
+    # (m n² a step), and Φ^b only for the two block lengths there are, by squaring.
+    rows = np.empty((steps, m, n))
+    rows[0] = system.C
+    for j in range(1, steps):
+        np.matmul(rows[j - 1], system.Phi, out=rows[j])
+    lifted_rows = np.ascontiguousarray(rows.transpose(0, 2, 1))
+    last = n_samples - steps * ((n_samples - 1) // steps)
+    (block_power, last_power), power_products = _powers(system.Phi, (steps, last))
+    power_T = np.ascontiguousarray(np.stack([block_power.T, last_power.T]))
+    setup_flops = 2.0 * (m * n * n * (steps - 1) + n**3 * power_products)
     # The strips by delay, strips of equal delay as one (`merge_equal_delays`).
     tau, merge = merge_equal_delays(delays)
     Gamma_T = np.ascontiguousarray((system.Gamma @ merge).T)
@@ -237,8 +242,32 @@ def advance(
         lifted += size * counts[1]
         skipped += size * counts[2]
         blocks += size * counts[3]
-    flops = 2.0 * ((n * n + m * n) * recursed + m * n * lifted + n * n * blocks)
+    flops = 2.0 * ((n * n + m * n) * recursed + m * n * lifted + n * n * blocks) + setup_flops
     return high, low, Work(recursed, lifted, skipped, flops)
+
+
+def _powers(
+    Phi: NDArray[np.float64], exponents: tuple[int, ...]
+) -> tuple[list[NDArray[np.float64]], int]:
+    # Φ^e for each e ≥ 1 by binary powering (the squarings shared), and the products made.
+    top = max(exponents)
+    squares = [Phi]
+    while 2 ** len(squares) <= top:
+        squares.append(squares[-1] @ squares[-1])
+    products = len(squares) - 1
+    out = []
+    for e in exponents:
+        power = None
+        for bit, square in enumerate(squares):
+            if e >> bit & 1:
+                if power is None:
+                    power = square
+                else:
+                    power = power @ square
+                    products += 1
+        assert power is not None
+        out.append(power)
+    return out, products
 
 
 def merge_equal_delays(

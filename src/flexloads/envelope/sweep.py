@@ -36,12 +36,13 @@ from flexloads.dynamics.linearize import LinearModel, linearize
 from flexloads.dynamics.trim import TrimCondition, TrimError, TrimResult, trim
 from flexloads.envelope.engine import (
     BatchResult,
+    StepNotConvergedError,
     SweepResult,
     one_g_offset,
     run_gust_batch,
     run_gust_sweep,
 )
-from flexloads.envelope.hull import load_hull
+from flexloads.envelope.hull import ENVELOPE_NOISE, load_hull, without_noise_hulls
 from flexloads.envelope.timestep import StepRule
 from flexloads.gust import (
     VON_KARMAN_SCALE,
@@ -76,9 +77,6 @@ SUPPORTS: tuple[str, ...] = tuple(f"{e} {a:g}deg" for a in SUPPORT_ANGLES for e 
 # Largest correlated-load result of one engine call (bytes): the cases of a flight point go
 # to the engine in calls of at most this much.
 RESULT_BYTES = 64_000_000
-# How `flexloads.envelope.engine.run_gust_sweep`'s refusal of a step that does not converge
-# begins (a plain ValueError there).
-STEP_NOT_CONVERGED = "gust step not converged"
 LOAD_UNITS = {"shear": "N", "bending": "N m", "torsion": "N m", "lateral_shear": "N",
               "lateral_bending": "N m"}  # fmt: skip
 
@@ -446,17 +444,6 @@ def task_gusts(task: FlightPointTask, model: FlightModel) -> list[OneMinusCosine
     return [OneMinusCosineGust(c.amplitude, c.gradient, front=front) for c in task.cases]
 
 
-class StepNotConvergedError(UnstableCaseError):
-    """The engine's time step of a flight point's gusts did not converge (no answer there).
-
-    `flexloads.envelope.engine.run_gust_sweep` halves a batch's step until its peak loads
-    settle and otherwise refuses; this is that refusal as a domain error, its message
-    naming the flight point and mass case. A subclass of `UnstableCaseError` so that the
-    command line's mapping of good input without an answer (one line, exit status 1)
-    takes it; it is not a statement about the roots.
-    """
-
-
 def flight_point_name(task: FlightPointTask) -> str:
     """The words that name a task's flight point and mass case in its errors.
 
@@ -568,7 +555,7 @@ def run_flight_point(task: FlightPointTask) -> xr.Dataset:
     """
     try:
         return partial_envelope(task, prepare_flight_point(task))
-    except (TrimError, UnstableCaseError) as exc:
+    except (TrimError, UnstableCaseError, StepNotConvergedError) as exc:
         # The same type, the flight point's words first: one line whatever the cause said.
         raise type(exc)(" ".join(f"{flight_point_name(task)}: {exc}".splitlines())) from None
     except LQRError as exc:  # the study's weights, as a study case's (flexloads.study.run)
@@ -683,14 +670,9 @@ def _reduced(point: PreparedPoint, gusts: list[OneMinusCosineGust],
     loads = point.loads
     batch: BatchResult | SweepResult
     if times is None:
-        try:
-            batch = run_gust_sweep(point.model, point.trim, point.linear, gusts,
-                                   gain=point.gain, outputs=outputs, correlated=kept,
-                                   offset=offset)  # fmt: skip
-        except ValueError as exc:  # the engine's own refusal of its step, as a domain error
-            if not str(exc).startswith(STEP_NOT_CONVERGED):
-                raise
-            raise StepNotConvergedError(str(exc)) from None
+        batch = run_gust_sweep(point.model, point.trim, point.linear, gusts,
+                               gain=point.gain, outputs=outputs, correlated=kept,
+                               offset=offset)  # fmt: skip
         step, span = batch.step, batch.span
     else:
         batch = run_gust_batch(point.model, point.trim, point.linear, gusts, times,
@@ -1178,7 +1160,8 @@ def envelope_dataset(merged: xr.Dataset, attrs: dict[str, str] | None = None) ->
     out.attrs.update(attrs or {})
     out.attrs.setdefault("Conventions", "CF-1.8")
     out.attrs["n_cases"] = n_case
-    return out
+    # A hull with a load of rounding noise on an axis is no result: no vertices, flagged.
+    return without_noise_hulls(out, ENVELOPE_NOISE)
 
 
 def hull_points(merged: xr.Dataset, station: int, pair: tuple[str, str]) -> tuple[

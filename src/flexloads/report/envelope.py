@@ -18,7 +18,7 @@ import numpy as np
 import xarray as xr
 
 from flexloads import plots
-from flexloads.envelope.hull import noise_hulls, rounding_noise
+from flexloads.envelope.hull import ENVELOPE_NOISE, noise_hulls, rounding_noise
 from flexloads.files import write_text_atomically
 from flexloads.report.html import (
     _figure_html,
@@ -100,7 +100,7 @@ def envelope_rows(envelope: xr.Dataset) -> list[list[str]]:
         Per row: station, load (units), ``max`` or ``min``, the envelope value, its case,
         its time (s; ``–`` for a continuous case) and the five correlated loads at that
         instant (``correlated`` order). Numbers to six digits; a value at most
-        `flexloads.plots.ENVELOPE_NOISE` of the largest envelope load of its unit (every
+        `flexloads.ENVELOPE_NOISE` of the largest envelope load of its unit (every
         station; both extremes of the row within it:
         `flexloads.envelope.hull.rounding_noise`) is rounding noise: shown ``0``, its case
         as ``(rounding noise)`` (the file keeps it); correlated loads against the largest
@@ -113,7 +113,7 @@ def envelope_rows(envelope: xr.Dataset) -> list[list[str]]:
     largest = _largest_of_units(envelope)
     values = envelope["envelope_load"].values
     # as the command's table: the row (max and min) is noise or neither is
-    noise = rounding_noise(values, units, plots.ENVELOPE_NOISE)
+    noise = rounding_noise(values, units, ENVELOPE_NOISE)
     rows = []
     for s, station in enumerate(envelope["station"].values):
         for i, load in enumerate(loads):
@@ -328,13 +328,13 @@ def build_envelope_report(envelope: xr.Dataset) -> str:
                  "over every case at each monitoring station, the case and time of each "
                  "and the station's loads at that instant (correlated loads). A "
                  "continuous-turbulence case has no time (–). Loads at most "
-                 f"{plots.ENVELOPE_NOISE:g} of the largest of their unit are rounding "
+                 f"{ENVELOPE_NOISE:g} of the largest of their unit are rounding "
                  "noise: 0, no case.</p>")  # fmt: skip
     parts.append(_table("envelope", envelope_header(envelope), envelope_rows(envelope),
                         numeric=3))  # fmt: skip
     parts.append('<h2 id="section-potatoes">Correlated loads</h2>')
     pairs = [str(p) for p in envelope["pair"].values]
-    noise = noise_hulls(envelope, plots.ENVELOPE_NOISE)
+    noise = noise_hulls(envelope, ENVELOPE_NOISE)
     for s, station in enumerate(envelope["station"].values):
         parts.append(f"<h3>{html.escape(str(station))}</h3>")
         keep = [p for p in range(len(pairs)) if not noise[s, p]]
@@ -344,7 +344,7 @@ def build_envelope_report(envelope: xr.Dataset) -> str:
             if noise[s, p]:
                 parts.append(f'<p class="noise">{html.escape(str(station))}, '
                              f"{html.escape(pairs[p])}: a load of the pair is rounding noise "
-                             f"(at most {plots.ENVELOPE_NOISE:g} of the largest of its unit): "
+                             f"(at most {ENVELOPE_NOISE:g} of the largest of its unit): "
                              "no hull, no cases.</p>")  # fmt: skip
         for p in keep:
             pair = pairs[p]

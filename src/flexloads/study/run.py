@@ -265,20 +265,28 @@ def run_case(
         # Whole steps covering the span (never short of it); 1e-9 absorbs round-off.
         steps = math.ceil(case.time / dt - 1e-9)
         times = np.asarray(dt * np.arange(steps + 1), dtype=np.float64)
-        if note is not None and unbounded is None:
-            # The user's step, coarser than the engine's, run as given and checked as the
-            # engine checks its own: against dt / 2 on the linear model (milliseconds).
+        if unbounded is None:
+            # Every gust case's step checked as the engine checks its own: the peaks against
+            # dt / 2 on the linear model (milliseconds). Said in the file where the step is
+            # coarser than the engine's or the check fails; a WARNING where it fails.
             rule = StepRule()
             error = peak_step_error(model, result, linear, gust, dt, float(times[-1]), gain,
                                     monitored)  # fmt: skip
-            rows = "loads" if monitored else "outputs"
-            note += f"; its peak {rows} checked against dt/2: within {error:.1e} of each peak"
-            if error > rule.tolerance:  # beyond the engine's own tolerance: said
-                engine = gust_step(case.gust_gradient(airspeed), airspeed, rule=rule)
-                note += (f", more than the engine's {rule.tolerance:.0e}: leave dt out or give "
-                         f"at most {at_most(engine):g} s")  # fmt: skip
-                logger.warning("case %s: %s", case.name, note)
-            attrs["time_step_note"] = note  # kept in the file either way
+            if note is not None or error > rule.tolerance:
+                H = case.gust_gradient(airspeed)
+                engine = gust_step(H, airspeed, rule=rule)
+                # A given step coarser than the engine's: its step is the advice; the
+                # engine's own step failing its check (a model whose modes need finer): half.
+                advice = (f"leave dt out or give at most {at_most(engine):g} s" if dt > engine
+                          else f"give dt at most {at_most(dt / 2.0):g} s")  # fmt: skip
+                rows = "loads" if monitored else "outputs"
+                note = note or (f"dt = {dt:g} s (at or below the engine's first step for the "
+                                f"{H:g} m gust)")  # fmt: skip
+                note += f"; its peak {rows} checked against dt/2: within {error:.1e} of each peak"
+                if error > rule.tolerance:  # beyond the engine's own tolerance: said
+                    note += f", more than the engine's {rule.tolerance:.0e}: {advice}"
+                    logger.warning("case %s: %s", case.name, note)
+                attrs["time_step_note"] = note  # kept in the file either way
         dataset = fly_gust(model, result, linear, gust, times, method=case.method, gain=gain,
                            attrs=attrs | {"case": description},
                            load_outputs=monitors or None)  # fmt: skip
