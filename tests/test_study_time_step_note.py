@@ -175,24 +175,59 @@ def test_a_coarse_dt_the_check_finds_within_tolerance_is_recorded_not_warned(
     assert abs(peak(coarse) / peak(fine) - 1.0) < StepRule().tolerance
 
 
-def test_a_default_step_that_fails_the_check_is_warned_with_half_of_it(
+def test_a_default_step_that_fails_the_check_is_kept_and_logged_not_warned(
     tmp_path: Path, caplog: pytest.LogCaptureFixture, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     # The engine's first step can be too coarse for a model whose modes need finer (the
     # refined model's 60 and 107 m rows, docs/envelope.md): the check then fails for a case
-    # with dt left out. Forced here (the check's estimate replaced): the line says so,
-    # advises half the step, warns, and is kept; at 1e-4 nothing is said.
+    # with dt left out. Forced here (the check's estimate replaced): the line says so and
+    # advises half the step, in the file and at INFO (the default is the project's, not
+    # the user's: no WARNING); at 1e-4 nothing is said.
     study = _study(tmp_path, ("default", None))
     (case,) = study.cases
-    for estimate, warned in ((5e-3, True), (1e-4, False)):
+    for estimate, said in ((5e-3, True), (1e-4, False)):
         monkeypatch.setattr(study_run, "peak_step_error", lambda *a, e=estimate: e)
         caplog.clear()
-        with caplog.at_level(logging.WARNING, logger=study_run.__name__):
+        with caplog.at_level(logging.INFO, logger=study_run.__name__):
             data = run_case(case, study, Shared())
-        if not warned:
-            assert _warnings(caplog) == [] and "time_step_note" not in data.attrs
+        assert _warnings(caplog) == []
+        if not said:
+            assert "time_step_note" not in data.attrs
             continue
-        (line,) = _warnings(caplog)
+        (line,) = [r.getMessage() for r in caplog.records if "checked against" in r.getMessage()]
         assert f"dt = {ENGINE:g} s (at or below the engine's first step for the 9 m gust)" in line
         assert line.endswith("give dt at most 0.0002627 s"), line  # 0.26278 ms rounded down
         assert data.attrs["time_step_note"] == line.removeprefix("case default: ")
+
+
+def test_the_default_gust_s_default_step_is_checked_and_its_shortfall_kept_not_warned(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    # Without station loads the check measures every response output (rad, m, m/s, ...),
+    # each against its own peak or 1 % of the largest of its unit. The default 4-s gust at
+    # its default 5 ms (open loop, 1 s): the pitch rate's peak is 1.7e-3 off the 2.5 ms
+    # one (a fast component), estimated 2.3e-3 — kept in the file and logged at INFO, not
+    # warned (the default is the project's step). Checked independently below: the peak
+    # at 5 ms against a run at a quarter of it moves by more than the engine's 1e-3.
+    study = _study(tmp_path, ("plain", None))
+    (case,) = study.cases
+    plain = case.model_copy(
+        update={
+            "stations": (),
+            "loads": (),
+            "dt": 0.005,
+            "time": 1.0,
+            "gust": case.gust.model_copy(update={"gradient": None}),
+        }
+    )
+    with caplog.at_level(logging.INFO, logger=study_run.__name__):
+        data = run_case(plain, study, Shared())
+    assert _warnings(caplog) == []
+    note = data.attrs["time_step_note"]
+    assert note.startswith("dt = 0.005 s (at or below the engine's first step for the 500 m")
+    assert "its peak outputs checked against dt/2" in note and note.endswith("0.0025 s"), note
+    assert any(note in r.getMessage() and r.levelno == logging.INFO for r in caplog.records)
+    fine = run_case(plain.model_copy(update={"dt": 0.00125}), study, Shared())
+    coarse_peak = float(abs(data.pitch_rate).max())
+    fine_peak = float(abs(fine.pitch_rate).max())
+    assert abs(coarse_peak / fine_peak - 1.0) > StepRule().tolerance

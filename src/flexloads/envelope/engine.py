@@ -570,8 +570,9 @@ def peak_step_error(
     The check `run_gust_sweep` makes of each batch's step, for a step given by the user:
     the case on the grid 0, dt, … covering `end` and on the grid of dt / 2, its peak
     increments compared, 4/3 of the change (second order: e(dt) ≈ 4/3 [y(dt) − y(dt/2)]),
-    each row against the larger of its peak and 1 % of the largest (rows of rounding noise
-    are not measured). Rows: the station loads where given, else every response output.
+    each row against the larger of its peak and 1 % of the largest of its unit (rows of
+    rounding noise are not measured). Rows: the station loads where given, else every
+    response output.
 
     Parameters
     ----------
@@ -599,14 +600,24 @@ def peak_step_error(
     """
     extra = () if load_outputs is None else load_outputs.outputs
     outputs = response_outputs(model, linear, gain, extra=extra)
-    times = dt * np.arange(math.ceil(end / dt - 1e-9) + 1, dtype=np.float64)
-    coarse = run_gust_batch(model, trim, linear, [gust], times, gain=gain, outputs=outputs,
-                            correlated=())  # fmt: skip
     rows = [j for j, name in enumerate(outputs.names) if name.startswith("load/")]
-    error, _ = _step_error(model, trim, linear, [gust], dt, end, gain, outputs,
-                           rows or list(range(len(outputs.names))),
-                           (coarse.maximum, coarse.minimum))  # fmt: skip
-    return error
+    rows = rows or list(range(len(outputs.names)))
+    units = np.array(outputs.units)[rows]
+    peaks = []
+    for step in (dt, dt / 2.0):
+        times = step * np.arange(math.ceil(end / step - 1e-9) + 1, dtype=np.float64)
+        run = run_gust_batch(model, trim, linear, [gust], times, gain=gain, outputs=outputs,
+                             correlated=())  # fmt: skip
+        peaks.append((run.maximum[0, rows], run.minimum[0, rows]))
+    (coarse_max, coarse_min), (fine_max, fine_min) = peaks
+    peak = np.maximum(np.abs(fine_max), np.abs(fine_min))
+    # Each row against the larger of its peak and 1 % of the largest of its unit: rows of
+    # rounding noise, or of a quantity that hardly moves, are not measured.
+    largest = np.array([peak[units == u].max() for u in units])
+    scale = np.maximum(peak, 0.01 * largest)
+    scale[scale == 0.0] = 1.0
+    change = np.maximum(np.abs(coarse_max - fine_max), np.abs(coarse_min - fine_min))
+    return 4.0 / 3.0 * float((change / scale).max())
 
 
 def _ends(gusts: Sequence[OneMinusCosineGust], members: NDArray[np.int_]) -> list[int]:

@@ -268,8 +268,10 @@ def run_case(
         if unbounded is None:
             # Every gust case's step checked as the engine checks its own: the peaks against
             # dt / 2 on the linear model (milliseconds). Said in the file where the step is
-            # coarser than the engine's or the check fails; a WARNING where it fails.
+            # coarser than the engine's or the check fails; a WARNING where a step given
+            # coarser than the engine's fails it.
             rule = StepRule()
+            coarse = note is not None
             error = peak_step_error(model, result, linear, gust, dt, float(times[-1]), gain,
                                     monitored)  # fmt: skip
             if note is not None or error > rule.tolerance:
@@ -277,7 +279,7 @@ def run_case(
                 engine = gust_step(H, airspeed, rule=rule)
                 # A given step coarser than the engine's: its step is the advice; the
                 # engine's own step failing its check (a model whose modes need finer): half.
-                advice = (f"leave dt out or give at most {at_most(engine):g} s" if dt > engine
+                advice = (f"leave dt out or give at most {at_most(engine):g} s" if coarse
                           else f"give dt at most {at_most(dt / 2.0):g} s")  # fmt: skip
                 rows = "loads" if monitored else "outputs"
                 note = note or (f"dt = {dt:g} s (at or below the engine's first step for the "
@@ -285,7 +287,11 @@ def run_case(
                 note += f"; its peak {rows} checked against dt/2: within {error:.1e} of each peak"
                 if error > rule.tolerance:  # beyond the engine's own tolerance: said
                     note += f", more than the engine's {rule.tolerance:.0e}: {advice}"
-                    logger.warning("case %s: %s", case.name, note)
+                    # A WARNING for a step the user gave coarser than the engine's; the
+                    # default's own shortfall (a model whose modes need a finer step than
+                    # the gust's) is kept and logged at INFO: the default is not halved.
+                    level = logging.WARNING if coarse else logging.INFO
+                    logger.log(level, "case %s: %s", case.name, note)
                 attrs["time_step_note"] = note  # kept in the file either way
         dataset = fly_gust(model, result, linear, gust, times, method=case.method, gain=gain,
                            attrs=attrs | {"case": description},

@@ -558,7 +558,8 @@ class Study(Table):
         # samples and its peaks are missed wholesale (0.5 s on a 9 m gust at 180 m/s flies
         # the 1-g load), so it is refused. Between that and the engine's own step
         # (flexloads.envelope.timestep.gust_step, 120 steps across 2H/V) it is run as given,
-        # with a warning logged and recorded in the results (Case.time_step_note, run_case).
+        # its peaks checked against dt/2 and the estimate recorded (Case.time_step_note,
+        # run_case), a warning where it exceeds the engine's tolerance.
         for case in self.case:
             if case.kind != "gust":
                 continue
