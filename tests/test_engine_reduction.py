@@ -153,3 +153,17 @@ def test_correlated_rows_written_as_totals_are_offset_plus_scaled_units(case):
     np.testing.assert_array_equal(
         total[0].at[:, 6, :], np.broadcast_to(offset, (len(gradients), len(picked)))
     )
+
+
+def test_non_finite_systems_and_negative_delays_are_refused(case):
+    # The compiled reduction skips what does not compare: a NaN anywhere would leave
+    # finite, wrong extremes; a strip ahead of the foremost one (a negative delay) would
+    # be skipped before its gust arrives. Both are refused, not reduced.
+    system, delays, gradients, fronts, picked, _ = case
+    Gamma = system.Gamma.copy()
+    Gamma[0, 1] = np.nan
+    broken = Discrete(system.Phi, Gamma, system.C, system.F, system.dt)
+    with pytest.raises(ValueError, match="Gamma has non-finite values"):
+        advance(broken, SAMPLES, delays, LEAD, SPEED, gradients, fronts, picked)
+    with pytest.raises(ValueError, match="delays must be 0 or more"):
+        advance(system, SAMPLES, delays - 0.1, LEAD, SPEED, gradients, fronts, picked)

@@ -153,6 +153,11 @@ def test_bad_times_are_refused(twinjet_model, twinjet_trim, twinjet_linear):
     with pytest.raises(ValueError, match="equally spaced"):
         run_gust_batch(twinjet_model, twinjet_trim, twinjet_linear,
                        [OneMinusCosineGust(5.0, 20.0)], np.array([0.0, 0.1, 0.3]))  # fmt: skip
+    # The recursion starts from the trim at t = 0: a grid from 0.5 s would report the
+    # response of a gust met at 0 s at times 0.5 s late.
+    with pytest.raises(ValueError, match="start at 0"):
+        run_gust_batch(twinjet_model, twinjet_trim, twinjet_linear,
+                       [OneMinusCosineGust(5.0, 20.0)], 0.5 + TIMES)  # fmt: skip
 
 
 def test_cases_out_of_order_and_idle_chunks_match_each_case_alone(

@@ -164,7 +164,7 @@ def test_a_coarse_dt_the_check_finds_within_tolerance_is_recorded_not_warned(
     assert _warnings(caplog) == []
     note = coarse.attrs["time_step_note"]
     assert "48 steps across the 30 m gust" in note and "checked against dt/2" in note, note
-    estimate = float(note.split("within ")[1].split(" ")[0])
+    estimate = float(note.split("estimated ")[1].split(" ")[0])
     assert 0.0 < estimate <= StepRule().tolerance
     fine = run_case(case.model_copy(update={"dt": gust_step(30.0, V)}), study, shared)
 
@@ -231,3 +231,14 @@ def test_the_default_gust_s_default_step_is_checked_and_its_shortfall_kept_not_w
     coarse_peak = float(abs(data.pitch_rate).max())
     fine_peak = float(abs(fine.pitch_rate).max())
     assert abs(coarse_peak / fine_peak - 1.0) > StepRule().tolerance
+
+
+def test_outputs_of_rounding_noise_raise_no_alarm(tmp_path: Path) -> None:
+    # A lateral gust on the symmetric twin-jet: the plunge velocity (1e-13 m/s, the only
+    # output in m/s) and the throttle (1e-15) are rounding noise whose "change" to dt/2 is
+    # noise too; each row is measured against at least 1e-3 of its unit (PEAK_FLOOR), so
+    # the default step's check (its real outputs estimated 1.4e-4 off) says nothing.
+    argv = ["gust", "twinjet", "--lateral", "--open-loop", "--gradient", "30", "--time", "2",
+            "--quiet", "--out", str(tmp_path)]  # fmt: skip
+    assert main(argv) == 0
+    assert "time_step_note" not in open_results(tmp_path / "gust_response.nc").attrs

@@ -6,7 +6,7 @@ step as `flexloads.response.fly_gust` does. The cases advance in chunks of colum
 of steps by block (`flexloads.envelope.recursion`): skipped before their gusts arrive, step
 by step (one matrix–matrix product a step) while a gust is on the aircraft, the free
 response lifted to one product a block otherwise; the strip gust inputs come from the
-penetration delays by the cos/sin split of the 1-cosine; the outputs y = C δx + F w (D
+penetration delays by running sums over the strips in delay order; the outputs y = C δx + F w (D
 closed into C, `flexloads.outputs.response_outputs`) are matrix products of each block,
 reduced at once to running extremes: memory grows with cases × outputs, not with time.
 
@@ -16,8 +16,9 @@ extremes, a negative amplitude swapping max and min.
 
 Correlated values: at the sample of each extreme of each output the engine keeps the
 values of a chosen set of "correlated" outputs (by default every station load row), taken
-from the block that holds each final extreme (a chunk of cases keeps such blocks, at
-most `block_elements` values, and reads them once), so that memory grows with
+from the block that holds each extreme that lasts (a chunk of cases keeps its last
+`recursion.RING_SLOTS` blocks and reads a block's extremes as it leaves them), so that
+memory grows with
 cases × outputs × correlated outputs, never with time steps. An optional constant offset
 per output (the trim's 1-g loads, `one_g_offset`) makes the extremes those of the total
 load; amplitude and sign scale the increment only.
@@ -47,6 +48,10 @@ from flexloads.gust import OneMinusCosineGust
 from flexloads.outputs import OutputMatrix, StationLoadOutputs, response_outputs
 from flexloads.simulate import discretize
 
+# Smallest peak a step check measures a change against, in the output's SI unit (1 mm,
+# 1 mrad, 1 mN, 1e-3 deg, ...): below it a change is not a load.
+PEAK_FLOOR = 1e-3
+
 
 class StepNotConvergedError(ValueError):
     """A batch's time step whose peak loads do not settle as it is halved (no answer there).
@@ -60,8 +65,9 @@ class StepNotConvergedError(ValueError):
 
 
 # Elements of the largest temporary array of a block (rows × steps × chunk), an upper
-# bound: blocks are at most `recursion.MAX_STEPS` steps; also the most elements of a
-# chunk's blocks of outputs kept while they hold a running extreme (at least one block).
+# bound: blocks are at most `recursion.MAX_STEPS` steps; the outputs of the last
+# `recursion.RING_SLOTS` blocks are kept (until the correlated rows at the extremes they
+# hold are read), at most that many times this.
 BLOCK_ELEMENTS = 4_000_000
 
 
@@ -210,9 +216,9 @@ def run_gust_batch(
         Station load rows (`flexloads.outputs.station_load_outputs`) for the default
         `outputs`.
     block_elements : int, optional
-        Largest temporary array of a block of steps, in elements, and the most elements of
-        the blocks of outputs a chunk of cases keeps while they hold a running extreme
-        (memory, not results).
+        Largest temporary array of a block of steps, in elements; the last
+        `flexloads.envelope.recursion.RING_SLOTS` blocks of outputs are kept (memory, not
+        results).
     correlated : sequence of str, optional
         Names (of the outputs) whose values are kept at every extreme of every output;
         default every ``load/`` output; ``()`` for none. Result memory: 16 n_cases m p
@@ -244,6 +250,8 @@ def run_gust_batch(
     dt = float(times[1] - times[0])
     if not (dt > 0.0 and np.allclose(np.diff(times), dt, rtol=1e-9, atol=0.0)):
         raise ValueError("times must be equally spaced and increasing")
+    if times[0] != 0.0:  # the recursion starts from the trim at t = 0, as fly_gust's
+        raise ValueError(f"times must start at 0, not {times[0]:g} s")
     if outputs is None:
         extra = () if load_outputs is None else load_outputs.outputs
         outputs = response_outputs(model, linear, gain, extra=extra)
@@ -570,9 +578,10 @@ def peak_step_error(
     The check `run_gust_sweep` makes of each batch's step, for a step given by the user:
     the case on the grid 0, dt, … covering `end` and on the grid of dt / 2, its peak
     increments compared, 4/3 of the change (second order: e(dt) ≈ 4/3 [y(dt) − y(dt/2)]),
-    each row against the larger of its peak and 1 % of the largest of its unit (rows of
-    rounding noise are not measured). Rows: the station loads where given, else every
-    response output.
+    each row against the largest of its peak, 1 % of the largest of its unit and
+    `PEAK_FLOOR` (rows of rounding noise are not measured). Rows: the station loads where
+    given, else every response output. An estimate, not a bound (it assumes the error
+    second order in dt).
 
     Parameters
     ----------
@@ -611,11 +620,11 @@ def peak_step_error(
         peaks.append((run.maximum[0, rows], run.minimum[0, rows]))
     (coarse_max, coarse_min), (fine_max, fine_min) = peaks
     peak = np.maximum(np.abs(fine_max), np.abs(fine_min))
-    # Each row against the larger of its peak and 1 % of the largest of its unit: rows of
-    # rounding noise, or of a quantity that hardly moves, are not measured.
+    # Each row against the largest of its peak, 1 % of the largest of its unit and
+    # `PEAK_FLOOR` of its unit: rows of rounding noise (the plunge in a lateral gust,
+    # 1e-13 m/s, alone in its unit) or of a quantity that hardly moves are not measured.
     largest = np.array([peak[units == u].max() for u in units])
-    scale = np.maximum(peak, 0.01 * largest)
-    scale[scale == 0.0] = 1.0
+    scale = np.maximum(np.maximum(peak, 0.01 * largest), PEAK_FLOOR)
     change = np.maximum(np.abs(coarse_max - fine_max), np.abs(coarse_min - fine_min))
     return 4.0 / 3.0 * float((change / scale).max())
 
@@ -709,7 +718,7 @@ def _unit_gusts(
 ) -> NDArray[np.float64]:
     # Unit 1-cosine at every (time, strip, case): s = V_x (t − τ_k) + max x − front. Strip
     # by strip, for one-case references (benchmarks/envelope.py's solve_ivp); the engine
-    # itself sums the strips by the cos/sin split (`flexloads.envelope.recursion`).
+    # itself sums the strips from running sums (`flexloads.envelope.kernel`).
     s = speed * (t[:, None, None] - delays[None, :, None]) + (lead - fronts)[None, None, :]
     H = gradients[None, None, :]
     inside = (s >= 0.0) & (s <= 2.0 * H)

@@ -45,8 +45,9 @@ CHUNK = 64
 # Steps of one block at most: the lifted free-response matrix is (m · MAX_STEPS) × n.
 MAX_STEPS = 32
 # Blocks of outputs kept until the correlated outputs at the extremes they hold are read:
-# three blocks of 64 cases × 32 samples × 95 outputs (4.7 MB) stay in a core's L2 cache; on
-# the twin-jet sweep 2 to 4 were fastest (0.265 s against 0.289 s with 10, 0.331 s with 30).
+# three blocks of 64 cases × 32 samples × 95 outputs (4.7 MB); on the twin-jet sweep 2 to 4
+# were fastest (0.265 s against 0.289 s with 10, 0.331 s with 30) on this machine (2 MiB of
+# L2 cache a core, a large shared L3).
 RING_SLOTS = 3
 
 
@@ -192,6 +193,13 @@ def advance(
     from flexloads.envelope.kernel import advance_chunk
 
     n, m, c, p = system.Phi.shape[0], system.C.shape[0], len(gradients), len(picked)
+    # The compiled reduction skips what does not compare (NaN): refused here, not reduced.
+    for name, matrix in (("Phi", system.Phi), ("Gamma", system.Gamma), ("C", system.C),
+                         ("F", system.F), ("delays", delays)):  # fmt: skip
+        if not np.all(np.isfinite(matrix)):
+            raise ValueError(f"{name} has non-finite values: no extremes to take")
+    if len(delays) and float(np.min(delays)) < 0.0:  # the foremost strip is at delay 0
+        raise ValueError("delays must be 0 or more (the foremost strip's is 0)")
     at_max, at_min = (np.empty((c, m, p)), np.empty((c, m, p))) if into is None else into
     high = Extremes(np.full((c, m), -np.inf), np.zeros((c, m), dtype=np.int64), at_max)
     low = Extremes(np.full((c, m), np.inf), np.zeros((c, m), dtype=np.int64), at_min)

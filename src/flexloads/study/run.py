@@ -284,7 +284,7 @@ def run_case(
                 rows = "loads" if monitored else "outputs"
                 note = note or (f"dt = {dt:g} s (at or below the engine's first step for the "
                                 f"{H:g} m gust)")  # fmt: skip
-                note += f"; its peak {rows} checked against dt/2: within {error:.1e} of each peak"
+                note += f"; its peak {rows} checked against dt/2: estimated {error:.1e} off"
                 if error > rule.tolerance:  # beyond the engine's own tolerance: said
                     note += f", more than the engine's {rule.tolerance:.0e}: {advice}"
                     # A WARNING for a step the user gave coarser than the engine's; the
