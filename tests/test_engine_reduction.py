@@ -167,3 +167,24 @@ def test_non_finite_systems_and_negative_delays_are_refused(case):
         advance(broken, SAMPLES, delays, LEAD, SPEED, gradients, fronts, picked)
     with pytest.raises(ValueError, match="delays must be 0 or more"):
         advance(system, SAMPLES, delays - 0.1, LEAD, SPEED, gradients, fronts, picked)
+
+
+def test_any_caller_s_arrays_reuse_the_one_compiled_signature(case):
+    # The compiled loop specializes on its arguments' types and layouts: read-only,
+    # Fortran-ordered or float32 arrays from a caller would each compile it again (seconds)
+    # or fail to type; advance hands it fresh C-ordered float64 copies, one signature.
+    from flexloads.envelope.kernel import advance_chunk
+
+    system, delays, gradients, fronts, picked, _ = case
+    reference = advance(system, SAMPLES, delays, LEAD, SPEED, gradients, fronts, picked, 7)
+    signatures = len(advance_chunk.signatures)
+    frozen = [np.asfortranarray(a) for a in (system.Phi, system.Gamma, system.C, system.F)]
+    for a in frozen:
+        a.flags.writeable = False
+    odd = Discrete(*frozen, system.dt)
+    read_only = gradients.copy()
+    read_only.flags.writeable = False
+    high, _, _ = advance(odd, SAMPLES, delays.astype(np.float32), LEAD, SPEED, read_only,
+                           fronts.astype(np.float32), picked.astype(np.int32), 7)  # fmt: skip
+    assert len(advance_chunk.signatures) == signatures
+    np.testing.assert_array_equal(high.index, reference[0].index)

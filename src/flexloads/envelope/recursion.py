@@ -217,15 +217,17 @@ def advance(
     setup_flops = 2.0 * (m * n * n * (steps - 1) + n**3 * power_products)
     # The strips by delay, strips of equal delay as one (`merge_equal_delays`).
     tau, merge = merge_equal_delays(delays)
-    Gamma_T = np.ascontiguousarray((system.Gamma @ merge).T)
-    F_T = np.ascontiguousarray((system.F @ merge).T)
-    Phi_T = np.ascontiguousarray(system.Phi.T, dtype=np.float64)
-    C_T = np.ascontiguousarray(system.C.T, dtype=np.float64)
-    columns = np.ascontiguousarray(picked, dtype=np.int64)
-    gradients = np.ascontiguousarray(gradients, dtype=np.float64)
-    fronts = np.ascontiguousarray(fronts, dtype=np.float64)
-    factor = np.ascontiguousarray(np.ones(c) if scale is None else scale, dtype=np.float64)
-    base = np.ascontiguousarray(np.zeros(p) if offset is None else offset, dtype=np.float64)
+    Gamma_T = np.array((system.Gamma @ merge).T, dtype=np.float64, order="C")
+    F_T = np.array((system.F @ merge).T, dtype=np.float64, order="C")
+    # Fresh, writable, C-ordered float64 copies (small): the compiled loop then has one
+    # signature whatever the caller's arrays (read-only, Fortran-ordered, float32).
+    Phi_T = np.array(system.Phi.T, dtype=np.float64, order="C")
+    C_T = np.array(system.C.T, dtype=np.float64, order="C")
+    columns = np.array(picked, dtype=np.int64, order="C")
+    gradients = np.array(gradients, dtype=np.float64, order="C")
+    fronts = np.array(fronts, dtype=np.float64, order="C")
+    factor = np.array(np.ones(c) if scale is None else scale, dtype=np.float64, order="C")
+    base = np.array(np.zeros(p) if offset is None else offset, dtype=np.float64, order="C")
     if factor.shape != (c,) or base.shape != (p,):
         raise ValueError(f"scale and offset must have shapes ({c},) and ({p},)")
     # Chunks of equal size, at most CHUNK: 71 cases as 36 + 35, not 64 + 7 (a chunk's
