@@ -131,7 +131,9 @@ def test_ctrl_c_on_a_local_cluster_shuts_it_down_and_leaves_complete_chunks(refe
                 break
         else:
             pytest.fail(f"no progress after the first task: {''.join(seen)}")
-        _, err = process.communicate(timeout=WAIT_S)
+        # The rest through the same reader (communicate() would lose what it buffered).
+        err = process.stderr.read()
+        process.communicate(timeout=WAIT_S)
     finally:
         if process.poll() is None:
             os.killpg(process.pid, signal.SIGKILL)

@@ -65,7 +65,11 @@ def test_a_signal_between_cases_leaves_no_results_file_and_a_rerun_completes(
                 break
         else:
             pytest.fail(f"no progress line of the first case: {''.join(seen)}")
-        rest, err = process.communicate(timeout=120)
+        # The rest through the same reader: communicate() reads the pipe beneath it and
+        # would lose what the line iteration above had buffered (half a line).
+        err = process.stderr.read()
+        rest = process.stdout.read() if process.stdout is not None else ""
+        process.wait(timeout=120)
     finally:
         watchdog.cancel()
     assert process.returncode == 128 + signum, err
