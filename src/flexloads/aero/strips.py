@@ -26,6 +26,7 @@ from flexloads.aero.lags import UnsteadySettings, lagged
 from flexloads.model.schema import SURFACE_NAMES, Aircraft
 from flexloads.structure import Structure
 from flexloads.structure.beams import quadrature_weights
+from flexloads.vectors import cross
 
 CONTROL_NAMES = SURFACE_NAMES  # the columns of the control increments dcl, dcm
 
@@ -190,11 +191,11 @@ def strip_loads(
         Deformed a.c. positions, body axes (m).
     """
     position = strips.position + strips.Phi @ q
-    velocity = V_f + np.cross(Omega, position) + strips.Phi @ s
+    velocity = V_f + cross(Omega, position) + strips.Phi @ s
     rotation = strips.Theta @ q
-    aft = strips.aft + np.cross(rotation, strips.aft)
-    normal = strips.normal + np.cross(rotation, strips.normal)
-    twist = strips.twist + np.cross(rotation, strips.twist)
+    aft = strips.aft + cross(rotation, strips.aft)
+    normal = strips.normal + cross(rotation, strips.normal)
+    twist = strips.twist + cross(rotation, strips.twist)
     w = -velocity if wind is None else wind - velocity
     w_a = np.sum(w * aft, axis=1)
     w_n = np.sum(w * normal, axis=1)
@@ -243,9 +244,9 @@ def deformed_axes(
     rotation = strips.Theta @ q
     return (
         strips.position + strips.Phi @ q,
-        strips.aft + np.cross(rotation, strips.aft),
-        strips.normal + np.cross(rotation, strips.normal),
-        strips.twist + np.cross(rotation, strips.twist),
+        strips.aft + cross(rotation, strips.aft),
+        strips.normal + cross(rotation, strips.normal),
+        strips.twist + cross(rotation, strips.twist),
     )
 
 
@@ -371,7 +372,7 @@ class ApparentMassTerms:
         """
         force = -(density * self.mass * (self.plunge @ V_dot))[:, None] * self.normal
         pitch = -(density * self.inertia * (self.pitch @ V_dot))[:, None] * self.twist
-        return force, np.cross(self.lever, force) + pitch
+        return force, cross(self.lever, force) + pitch
 
 
 def apparent_mass_terms(strips: StripGeometry, q: NDArray | None = None) -> ApparentMassTerms:
@@ -499,7 +500,7 @@ def unsteady_strip_loads(
         Loads, lag inputs and the reduced-time clock.
     """
     position, aft, normal, twist = deformed_axes(strips, q)
-    velocity = V_f + np.cross(Omega, position) + strips.Phi @ s
+    velocity = V_f + cross(Omega, position) + strips.Phi @ s
     omega = Omega + strips.Theta @ s  # the section's angular velocity
     half = (0.5 * strips.chord)[:, None] * aft  # a.c. to three-quarter chord
     w = -velocity if wind is None else wind - velocity
@@ -508,7 +509,7 @@ def unsteady_strip_loads(
     speed2 = w_a**2 + w_n**2
     speed = np.sqrt(speed2)
     # Motion alone at the three-quarter chord, then with the gust: α_g is the difference.
-    w34 = -velocity - np.cross(omega, half) if settings.pitch_rate_downwash else -velocity
+    w34 = -velocity - cross(omega, half) if settings.pitch_rate_downwash else -velocity
     alpha_m = np.arctan(np.sum(w34 * normal, axis=1) / np.sum(w34 * aft, axis=1))
     if wind is None:
         alpha_g = np.zeros_like(alpha_m)
@@ -539,11 +540,11 @@ def unsteady_strip_loads(
         m_a = density * apparent_mass_per_strip(strips)[0]  # apparent mass per strip (kg)
         pitch_rate = np.sum(omega * twist, axis=1)
         f_rate = (m_a * U * pitch_rate)[:, None] * normal  # π ρ b² U α̇ at 3/4 chord
-        v_mid = velocity + np.cross(omega, 0.5 * half)
-        transport = np.sum(np.cross(Omega, v_mid) * normal, axis=1)
+        v_mid = velocity + cross(omega, 0.5 * half)
+        transport = np.sum(cross(Omega, v_mid) * normal, axis=1)
         f_transport = -(m_a * transport)[:, None] * normal  # at mid-chord
         force = force + f_rate + f_transport
-        moment = moment + np.cross(half, f_rate) + np.cross(0.5 * half, f_transport)
+        moment = moment + cross(half, f_rate) + cross(0.5 * half, f_transport)
     return UnsteadyStripState(
         force=force, moment=moment, position=position, c_motion=c_motion, c_gust=c_gust,
         clock=2.0 * U / strips.chord,

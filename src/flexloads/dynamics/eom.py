@@ -45,6 +45,7 @@ from flexloads.dynamics.kinematics import euler_rates, rotation_to_body
 from flexloads.model.schema import Aircraft
 from flexloads.structure import Structure, build_structure
 from flexloads.structure.inertia import mass_matrix
+from flexloads.vectors import cross
 
 # A wind field: inertial positions (n, 3) and time (s) to inertial air velocity (n, 3).
 WindField = Callable[[NDArray, float], NDArray]
@@ -311,7 +312,7 @@ def steady_lags(model: FlightModel, V: NDArray, q: NDArray, controls: NDArray) -
 def _generalize(position: NDArray, force: NDArray, moment: NDArray, Phi: NDArray,
                 Theta: NDArray) -> tuple[NDArray, NDArray, NDArray]:  # fmt: skip
     F = force.sum(axis=0)
-    M = np.cross(position, force).sum(axis=0) + moment.sum(axis=0)
+    M = cross(position, force).sum(axis=0) + moment.sum(axis=0)
     Q = np.einsum("nia,ni->a", Phi, force) + np.einsum("nia,ni->a", Theta, moment)
     return F, M, Q
 
@@ -439,7 +440,7 @@ def forces_and_lag_rates(
         F, M, Q = F + dF, M + dM, Q + dQ
     if "thrust" in parts and len(model.engine_max):
         rotation = model.engine_Theta @ q
-        direction = model.engine_direction + np.cross(rotation, model.engine_direction)
+        direction = model.engine_direction + cross(rotation, model.engine_direction)
         force = (controls[3] * model.engine_max)[:, None] * direction
         position = model.engine_position + model.engine_Phi @ q
         dF, dM, dQ = _generalize(position, force, np.zeros_like(force), model.engine_Phi,
@@ -575,13 +576,13 @@ def momentum_rates(
     V_f, Omega, s = V[0:3], V[3:6], V[6:]
     p_V, p_Omega = p[0:3], p[3:6]
     position = nodes.position + nodes.Phi @ q
-    v_nodes = V_f + np.cross(Omega, position) + nodes.Phi @ s
-    dT_dq = -np.einsum("n,nia,ni->a", nodes.mass, nodes.Phi, np.cross(Omega, v_nodes))
+    v_nodes = V_f + cross(Omega, position) + nodes.Phi @ s
+    dT_dq = -np.einsum("n,nia,ni->a", nodes.mass, nodes.Phi, cross(Omega, v_nodes))
     K_ss, C_ss = structure.K[6:, 6:], structure.C[6:, 6:]
     return np.concatenate(
         [
-            -np.cross(Omega, p_V) + F,
-            -np.cross(V_f, p_V) - np.cross(Omega, p_Omega) + M,
+            -cross(Omega, p_V) + F,
+            -cross(V_f, p_V) - cross(Omega, p_Omega) + M,
             dT_dq - K_ss @ q - C_ss @ s + Q,
         ]
     )
@@ -708,7 +709,7 @@ def energy_and_momenta(model: FlightModel, x: NDArray) -> tuple[float, NDArray, 
     C = rotation_to_body(angles)
     energy = 0.5 * V @ p + 0.5 * q @ model.structure.K[6:, 6:] @ q
     linear = C.T @ p[0:3]
-    angular = C.T @ p[3:6] + np.cross(R, linear)
+    angular = C.T @ p[3:6] + cross(R, linear)
     return float(energy), linear, angular
 
 
