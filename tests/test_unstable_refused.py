@@ -23,9 +23,9 @@ from flexloads.control.lqr import lqr_gain, lqr_weights
 from flexloads.dynamics.eom import build_flight_model
 from flexloads.dynamics.linearize import linearize
 from flexloads.dynamics.trim import TrimCondition, trim
-from flexloads.envelope.sweep import growing_root, unbounded_gust_problem
 from flexloads.model import load_model
 from flexloads.model.variants import with_elastic_axis_offset
+from flexloads.response import growing_root, unbounded_gust_problem
 from flexloads.results import open_results
 from flexloads.stability.roots import neutral_roots, root_scale
 from flexloads.structure import build_structure

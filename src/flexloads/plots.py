@@ -19,7 +19,7 @@ import xarray as xr
 from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d import Axes3D  # type: ignore[import-untyped]  # noqa: F401  ("3d" projection)
 
-from flexloads.envelope.hull import ENVELOPE_NOISE
+from flexloads.envelope.hull import ENVELOPE_NOISE, rounding_noise
 from flexloads.loads.peaks import peak_loads
 from flexloads.study.run import case_view, settings
 
@@ -986,16 +986,9 @@ def envelope_noise(envelope: xr.Dataset, station: int) -> bool:
         fin's loads in a vertical gust of a symmetric aircraft).
     """
     values = np.asarray(envelope["envelope_load"].values, dtype=float)  # (s, load, extreme)
-    units = envelope["load_units"].values.astype(str)
-    for unit in set(units):
-        column = np.abs(values[:, units == unit])
-        if not np.isfinite(column).any():
-            continue
-        largest = np.nanmax(column)
-        mine = column[station]
-        if np.isfinite(mine).any() and np.nanmax(mine) > ENVELOPE_NOISE * largest:
-            return False
-    return True
+    noise = rounding_noise(values, envelope["load_units"].values, ENVELOPE_NOISE)[station]
+    absent = ~np.isfinite(values[station]).any(axis=-1)
+    return bool(np.all(noise | absent))
 
 
 def potato_figure(envelope: xr.Dataset, station: int) -> Figure:

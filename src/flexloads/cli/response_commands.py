@@ -57,10 +57,10 @@ from flexloads.outputs import STATION_LOADS
 from flexloads.response import (
     METHODS,
     control_limit_report,
+    growing_root,
     peak_responses,
 )
 from flexloads.results import write_netcdf
-from flexloads.stability.roots import unstable_roots
 from flexloads.study.run import Shared, model_key, run_case
 from flexloads.study.schema import at_least, at_most, duration_range
 
@@ -490,23 +490,20 @@ def _run_gust(args: argparse.Namespace) -> int:
     peaks = None if stations is None else peak_loads(dataset)
     summary = peak_responses(dataset)
     limits = control_limit_report(model.aircraft, dataset, result.values)
-    closed = linear.A if gain is None else linear.A - linear.B @ gain
-    roots = np.linalg.eigvals(closed)
-    growing = roots[unstable_roots(roots)]
+    worst = growing_root(linear.A if gain is None else linear.A - linear.B @ gain)
     written = None
     if args.out:
         written = str(write_netcdf(dataset, Path(args.out) / "gust_response.nc"))
     if args.json:
         document = {"gust": description, "method": args.method, **summary,
-                    "control_limits": limits, "stable": not growing.size,
+                    "control_limits": limits, "stable": worst is None,
                     "out": written}  # fmt: skip
         if peaks is not None:
             document["stations"] = peak_document(peaks)
         print(json.dumps(document, indent=2))
         return 0
     print(f"{description}; {args.method} method, {dataset.attrs['control']}")
-    if growing.size:
-        worst = growing[np.argmax(growing.real)]
+    if worst is not None:
         print(f"WARNING: the linear system is unstable (root {worst.real:+.4g} ± "
               f"{abs(worst.imag):.4g}i 1/s): the response grows without bound")  # fmt: skip
     print("peak responses about the trim (absolute):")

@@ -610,23 +610,13 @@ def peak_step_error(
     extra = () if load_outputs is None else load_outputs.outputs
     outputs = response_outputs(model, linear, gain, extra=extra)
     rows = [j for j, name in enumerate(outputs.names) if name.startswith("load/")]
-    rows = rows or list(range(len(outputs.names)))
-    units = np.array(outputs.units)[rows]
-    peaks = []
-    for step in (dt, dt / 2.0):
-        times = step * np.arange(math.ceil(end / step - 1e-9) + 1, dtype=np.float64)
-        run = run_gust_batch(model, trim, linear, [gust], times, gain=gain, outputs=outputs,
-                             correlated=())  # fmt: skip
-        peaks.append((run.maximum[0, rows], run.minimum[0, rows]))
-    (coarse_max, coarse_min), (fine_max, fine_min) = peaks
-    peak = np.maximum(np.abs(fine_max), np.abs(fine_min))
-    # Each row against the largest of its peak, 1 % of the largest of its unit and
-    # `PEAK_FLOOR` of its unit: rows of rounding noise (the plunge in a lateral gust,
-    # 1e-13 m/s, alone in its unit) or of a quantity that hardly moves are not measured.
-    largest = np.array([peak[units == u].max() for u in units])
-    scale = np.maximum(np.maximum(peak, 0.01 * largest), PEAK_FLOOR)
-    change = np.maximum(np.abs(coarse_max - fine_max), np.abs(coarse_min - fine_min))
-    return 4.0 / 3.0 * float((change / scale).max())
+    times = dt * np.arange(math.ceil(end / dt - 1e-9) + 1, dtype=np.float64)
+    coarse = run_gust_batch(model, trim, linear, [gust], times, gain=gain, outputs=outputs,
+                            correlated=())  # fmt: skip
+    error, _ = _step_error(model, trim, linear, [gust], dt, end, gain, outputs,
+                           rows or list(range(len(outputs.names))),
+                           (coarse.maximum, coarse.minimum), by_unit=True)  # fmt: skip
+    return error
 
 
 def _ends(gusts: Sequence[OneMinusCosineGust], members: NDArray[np.int_]) -> list[int]:
@@ -647,17 +637,27 @@ def _step_error(
     outputs: OutputMatrix,
     rows: list[int],
     coarse: tuple[NDArray[np.float64], NDArray[np.float64]],
+    by_unit: bool = False,
 ) -> tuple[float, Work]:
     # The estimated peak error at dt of the probe cases, whose peaks (increments) at dt are
     # `coarse`: 4/3 of the change to dt/2 (second order: e(dt) ≈ 4/3 [y(dt) − y(dt/2)]),
     # each row against max(its peak, 1 % of the largest: rows of rounding noise are not
-    # measured); and the work of the run at dt/2.
+    # measured); and the work of the run at dt/2. By unit (`peak_step_error`): the largest
+    # of the row's unit, and at least `PEAK_FLOOR` (an output of rounding noise alone in
+    # its unit, the plunge in a lateral gust, 1e-13 m/s). The sweep keeps the largest of
+    # all its rows: by unit, its batches of the reduced twin-jet would halve more (mean
+    # step 3.36 → 3.16 ms, 39 % more case-steps), the load rows in N against their own.
     times = (dt / 2.0) * np.arange(math.ceil(end / (dt / 2.0) - 1e-9) + 1, dtype=np.float64)
     fine = run_gust_batch(model, trim, linear, probe, times, gain=gain, outputs=outputs,
                           correlated=())  # fmt: skip
     high, low = fine.maximum[:, rows], fine.minimum[:, rows]
-    peak = np.maximum(np.abs(high), np.abs(low))
-    scale = np.maximum(peak, 0.01 * peak.max(axis=1, keepdims=True))
+    peak = np.maximum(np.abs(high), np.abs(low))  # (probes, rows)
+    if by_unit:
+        units = np.array(outputs.units)[rows]
+        largest = np.stack([peak[:, units == u].max(axis=1) for u in units], axis=1)
+        scale = np.maximum(np.maximum(peak, 0.01 * largest), PEAK_FLOOR)
+    else:
+        scale = np.maximum(peak, 0.01 * peak.max(axis=1, keepdims=True))
     change = np.maximum(np.abs(coarse[0][:, rows] - high), np.abs(coarse[1][:, rows] - low))
     return 4.0 / 3.0 * float((change / scale).max()), fine.work
 

@@ -2,8 +2,8 @@
 
 `advance_chunk` is `flexloads.envelope.recursion.advance`'s work for one chunk of cases,
 compiled by numba so that everything between the matrix products (the strip gust sums, the
-block reduction to running extremes, the correlated rows read at each new extreme) runs in
-the same loop over data still in the processor's cache, with no temporaries. The products
+block reduction to running extremes, the correlated rows read at the extremes that last)
+runs in the same loop over data still in the processor's cache, with no temporaries. The products
 themselves are BLAS calls (numba's ``np.dot``), the same as numpy's. What each block does
 and why is described in `flexloads.envelope.recursion`.
 
@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit
 
 # Compiled once and cached beside this module (numba's cache: a new process loads the
-# machine code instead of compiling again, ~1 s saved; recompiled when this file changes).
+# machine code in 0.3 s instead of compiling again, ~8 s; recompiled when this file changes).
 _compiled = njit(cache=True, nogil=True, error_model="numpy")
 
 
@@ -60,26 +60,15 @@ def _running_sums(M_T, tau, omega, total, cosine, sine):
 
 
 @_compiled
-def _first_below(tau, speed, t, ahead, limit):
-    # The first strip (by delay) with s_k = V (t − τ_k) + ahead < limit (s_k falls with k;
-    # the same floating-point expression at every k, whose rounding keeps it monotonic).
+def _first_strip(tau, speed, t, ahead, limit, strict):
+    # The first strip (by delay) with s_k = V (t − τ_k) + ahead below `limit` (strict) or
+    # at or below it: s_k falls with k, the same floating-point expression at every k,
+    # whose rounding keeps it monotonic, so a bisection finds it.
     lo, hi = 0, len(tau)
     while lo < hi:
         mid = (lo + hi) // 2
-        if speed * (t - tau[mid]) + ahead < limit:
-            hi = mid
-        else:
-            lo = mid + 1
-    return lo
-
-
-@_compiled
-def _first_at_or_below(tau, speed, t, ahead, limit):
-    # The first strip (by delay) with s_k ≤ limit.
-    lo, hi = 0, len(tau)
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if speed * (t - tau[mid]) + ahead <= limit:
+        s = speed * (t - tau[mid]) + ahead
+        if s < limit or (not strict and s == limit):
             hi = mid
         else:
             lo = mid + 1
@@ -94,8 +83,8 @@ def _add_gust_sums(out, case, b, t0, dt, total, cosine, sine, tau, speed, ahead,
     # Whole arrays and indices, not views: a view made per sample costs more than the sum.
     k = len(tau)
     span = 2.0 * H
-    first = _first_at_or_below(tau, speed, t0, ahead, span)
-    after = _first_below(tau, speed, t0, ahead, 0.0)
+    first = _first_strip(tau, speed, t0, ahead, span, False)  # the first inside: s ≤ 2H
+    after = _first_strip(tau, speed, t0, ahead, 0.0, True)  # the first not yet in: s < 0
     for j in range(b):
         t = t0 + dt * j
         while first < k and not speed * (t - tau[first]) + ahead <= span:
@@ -175,7 +164,7 @@ def _read_pending(ring, slots, steps, number, columns, factor, base, index, pend
 
 @_compiled
 def _zero_block(start, base, high, high_index, high_pending, high_at, low, low_index,
-                low_pending, low_at):  # type: ignore[no-untyped-def]  # fmt: skip
+                low_pending, low_at):  # fmt: skip
     # A block where every output is exactly 0 at every sample: its first sample is 0, where
     # the correlated outputs are `base`.
     c, m = high.shape

@@ -61,7 +61,7 @@ from flexloads.outputs import (
     response_outputs,
     station_load_outputs,
 )
-from flexloads.response import UnstableCaseError, fly_gust
+from flexloads.response import UnstableCaseError, fly_gust, unbounded_gust_problem
 from flexloads.spectral import frequency_grid, frequency_response, load_covariance
 from flexloads.stability.roots import root_scale, undamped_roots, unstable_roots
 from flexloads.structure import build_structure
@@ -459,55 +459,6 @@ def flight_point_name(task: FlightPointTask) -> str:
     """
     return (f"flight point {task.point} ({task.altitude:g} m, {task.airspeed:g} m/s TAS, "
             f"{task.speed}), mass case {task.mass_case}")  # fmt: skip
-
-
-def growing_root(closed: NDArray[np.float64]) -> complex | None:
-    """The fastest-growing root of a loop, by the one criterion, or None when none grows.
-
-    `flexloads.stability.roots.unstable_roots` at `root_scale`: a root whose real part is
-    within round-off of zero (the free aircraft's position and heading, exactly 0) is
-    neutral, not growing.
-
-    Parameters
-    ----------
-    closed : ndarray, shape (n, n)
-        The loop's state matrix (1/s): A open loop, A − B G closed.
-
-    Returns
-    -------
-    complex or None
-        The unstable root of largest real part (1/s).
-    """
-    roots = np.linalg.eigvals(closed).astype(np.complex128)
-    growing = roots[unstable_roots(roots, root_scale(roots))]
-    return None if not growing.size else complex(growing[np.argmax(growing.real)])
-
-
-def unbounded_gust_problem(closed: NDArray[np.float64], open_loop: bool,
-                           what: str = "the gust loads") -> str | None:  # fmt: skip
-    """Why a loop's discrete-gust loads have no bound, or None when none of its roots grows.
-
-    Parameters
-    ----------
-    closed : ndarray, shape (n, n)
-        The loop's state matrix (1/s).
-    open_loop : bool
-        Whether it is the open loop (for the words).
-    what : str, optional
-        What grows, for the words.
-
-    Returns
-    -------
-    str or None
-        ``the open loop is unstable (root +8.359 ± 11.81i 1/s): the gust loads would grow
-        without bound``.
-    """
-    worst = growing_root(closed)
-    if worst is None:
-        return None
-    loop = "open" if open_loop else "closed"
-    return (f"the {loop} loop is unstable (root {worst.real:+.4g} ± {abs(worst.imag):.4g}i "
-            f"1/s): {what} would grow without bound")  # fmt: skip
 
 
 def closed_loop(point: PreparedPoint) -> NDArray[np.float64]:

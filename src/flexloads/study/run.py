@@ -29,7 +29,6 @@ from flexloads.dynamics.eom import FlightModel, build_flight_model, gust_points
 from flexloads.dynamics.linearize import LinearModel, linearize
 from flexloads.dynamics.trim import TrimError, TrimResult, trim
 from flexloads.envelope.engine import peak_step_error
-from flexloads.envelope.sweep import unbounded_gust_problem
 from flexloads.envelope.timestep import StepRule, gust_step
 from flexloads.gust import (
     OneMinusCosineGust,
@@ -41,7 +40,12 @@ from flexloads.loads.stations import MonitoringStation
 from flexloads.model import ModelError
 from flexloads.model.variants import with_elastic_axis_offset
 from flexloads.outputs import STATION_LOADS, StationLoadOutputs, station_load_outputs
-from flexloads.response import UnstableCaseError, fly_gust, turbulence_dataset
+from flexloads.response import (
+    UnstableCaseError,
+    fly_gust,
+    turbulence_dataset,
+    unbounded_gust_problem,
+)
 from flexloads.results import open_results, station_coordinates, write_netcdf
 from flexloads.stability.flutter import (
     SweepStartsUnstableError,
@@ -197,10 +201,12 @@ def run_case(
         monitoring stations' loads, plus the trim variables. ``turbulence``:
         `flexloads.response.turbulence_dataset`'s, plus the trim variables. Attributes:
         the case's description, method and control; a gust case whose step is coarser
-        than the engine's for its gust (`Case.time_step_note`) has ``time_step_note``,
-        the same line it logs as a WARNING on this module's logger; a gust case without
-        station loads (``station_loads=False``) whose loop has a growing root has
-        ``unstable_note``, logged likewise.
+        than the engine's for its gust (`Case.time_step_note`), or fails the check against
+        half of it (`flexloads.envelope.engine.peak_step_error`), has ``time_step_note``
+        with the estimate, logged on this module's logger where the check fails (a
+        WARNING for a step given coarser than the engine's, else INFO); a gust case
+        without station loads (``station_loads=False``) whose loop has a growing root has
+        ``unstable_note``, logged as a WARNING.
 
     Raises
     ------
@@ -208,7 +214,7 @@ def run_case(
         When the condition does not trim.
     flexloads.response.UnstableCaseError
         A gust case with station loads whose loop (A, or A − B G) has a growing root
-        (`flexloads.envelope.sweep.unbounded_gust_problem`): its loads would grow without
+        (`flexloads.response.unbounded_gust_problem`): its loads would grow without
         bound; refused before it is flown, the message naming the case.
     """
     shared = Shared() if shared is None else shared
@@ -255,11 +261,12 @@ def run_case(
         dt = case.gust_time_step(airspeed)
         note = case.time_step_note(airspeed)
         closed = linear.A if gain is None else linear.A - linear.B @ gain
-        unbounded = unbounded_gust_problem(closed, gain is None)
+        unbounded = unbounded_gust_problem(
+            closed, gain is None, "the gust loads" if monitors else "the response"
+        )
         if unbounded is not None and monitors:  # loads that grow to the last sample: refused
             raise UnstableCaseError(f"case {case.name}: {unbounded}")
         if unbounded is not None:  # a plain time history: the growth is the answer, said
-            unbounded = unbounded_gust_problem(closed, gain is None, "the response")
             logger.warning("case %s: %s", case.name, unbounded)
             attrs["unstable_note"] = unbounded
         # Whole steps covering the span (never short of it); 1e-9 absorbs round-off.
@@ -274,7 +281,7 @@ def run_case(
             coarse = note is not None
             error = peak_step_error(model, result, linear, gust, dt, float(times[-1]), gain,
                                     monitored)  # fmt: skip
-            if note is not None or error > rule.tolerance:
+            if coarse or error > rule.tolerance:
                 H = case.gust_gradient(airspeed)
                 engine = gust_step(H, airspeed, rule=rule)
                 # A given step coarser than the engine's: its step is the advice; the
@@ -807,8 +814,8 @@ def study_dataset(study: StudyFile, results: dict[str, xr.Dataset]) -> xr.Datase
         ``model_file`` (the model's text), ``model_sha256``, ``cases`` (comma-separated),
         ``settings_json`` (every case's settings as JSON) and each setting as
         ``<case>__<key>`` (`case_settings`), with ``<case>__description``,
-        ``<case>__control``, ``<case>__method`` and (a gust whose step is coarser than
-        the engine's) ``<case>__time_step_note``, (an unstable gust without station loads)
+        ``<case>__control``, ``<case>__method`` and (a gust whose step was noted,
+        `run_case`) ``<case>__time_step_note``, (an unstable gust without station loads)
         ``<case>__unstable_note``, from the case's own Dataset.
     """
     names = list(results)
